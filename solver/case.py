@@ -286,7 +286,7 @@ def derive(case: dict[str, Any]) -> Derived:
     """Derived constants: h (Capasso eq. for h), h_swl, c0, Tait B, particle mass, boundary layers."""
     dp = case["dp"]
     h = case["kappa"] * math.sqrt(3.0 * dp * dp)
-    h_swl = max(block["max"][2] for block in case["fluid"])
+    h_swl = case["h_swl"] or max(block["max"][2] for block in case["fluid"])
     c0 = sound_speed_reference(case["coef_sound"], case["gravity"], h_swl)
     layers = case["boundary_layers"] or math.ceil(2.0 * h / dp - 1e-9)
     return Derived(h=h, h_swl=h_swl, c0=c0, b=tait_b(c0, case["rho0"]), mass=case["rho0"] * dp**3,

@@ -50,6 +50,9 @@ PARAMETERS: dict[str, Parameter] = {
     "delta": Parameter(0.1, float, "density diffusion coefficient [-] ([DSPH] DensityDT value)",
                        minimum=0.0, maximum=1.0),
     "coef_sound": Parameter(20.0, float, "c0 = coef_sound * sqrt(g h_swl) [-] ([DSPH] CoefSound)", above=0.0),
+    "h_swl": Parameter(0.0, float, "still-water depth in c0 = coef_sound * sqrt(g h_swl) [m]; 0 = the top of the "
+                       "highest fluid block ([DSPH] HSwl, which is automatic from the particle positions)",
+                       minimum=0.0),
     "cfl": Parameter(0.2, float, "Courant number of the variable time step [-] ([DSPH] CFLnumber)",
                      above=0.0, maximum=1.0),
     "integrator": Parameter("symplectic", str, "time integrator ([DSPH] StepAlgorithm=2)",

@@ -14,7 +14,9 @@ alpha: 0.001
 visco_bound_factor: 0.0        # no viscosity between fluid and boundary
 diffusion: fourtakas
 delta: 0.1
-coef_sound: 20.0               # c0 = 20 sqrt(9.81 * 0.55) = 46.5 m/s
+coef_sound: 20.0
+h_swl: 0.469                   # [m] c0 = 20 sqrt(9.81 h_swl) = 42.9 m/s, the reference run's c0
+                               # (DualSPHysics takes HSwl from its particle positions, not the 0.55 m depth)
 cfl: 0.2
 integrator: symplectic
 boundary_layers: 3
