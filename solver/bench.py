@@ -27,13 +27,13 @@ BENCH_CASES = {
 }
 
 
-def bench_case(name: str, steps: int | None, threads: int | None) -> dict:
-    """Time one bench case; returns the figures as a dict."""
+def bench_case(name: str, steps: int | None, threads: int | None, extra: list[str] = ()) -> dict:
+    """Time one bench case (``extra``: more KEY=VALUE overrides, e.g. bc=mdbc); returns a dict."""
     if name not in BENCH_CASES:
         raise CaseError(f"--case {name!r}: unknown bench case; known: {sorted(BENCH_CASES)}")
     file, overrides, default_steps = BENCH_CASES[name]
     steps = steps or default_steps
-    overrides = list(overrides) + ([f"threads={threads}"] if threads else [])
+    overrides = list(overrides) + list(extra) + ([f"threads={threads}"] if threads else [])
     sim = Simulation(load_case(CASES_DIR / file, overrides))
     for _ in range(2):
         sim.step()
@@ -43,13 +43,15 @@ def bench_case(name: str, steps: int | None, threads: int | None) -> dict:
     wall = time.perf_counter() - start
     particles = sim.nf + sim.nb
     pairs = sim.pairs_per_interaction() * 2 * steps
-    return {"case": name, "particles": particles, "fluid": sim.nf, "boundary": sim.nb, "steps": steps,
+    return {"case": name, "overrides": " ".join(extra), "particles": particles, "fluid": sim.nf,
+            "boundary": sim.nb, "steps": steps,
             "wall_s": wall, "steps_per_s": steps / wall, "particle_steps_per_s": particles * steps / wall,
             "pairs_per_s": pairs / wall}
 
 
-def run_bench(names: list[str] | None, steps: int | None, as_json: bool, threads: int | None) -> int:
-    results = [bench_case(name, steps, threads) for name in (names or list(BENCH_CASES))]
+def run_bench(names: list[str] | None, steps: int | None, as_json: bool, threads: int | None,
+              extra: list[str] = ()) -> int:
+    results = [bench_case(name, steps, threads, extra) for name in (names or list(BENCH_CASES))]
     if as_json:
         print(json.dumps(results))
         return 0
@@ -57,5 +59,7 @@ def run_bench(names: list[str] | None, steps: int | None, as_json: bool, threads
     for r in results:
         print(f"{r['case']:<16}{r['particles']:>10}{r['steps']:>7}{r['wall_s']:>9.2f}{r['steps_per_s']:>9.2f}"
               f"{r['particle_steps_per_s']:>14.3e}{r['pairs_per_s']:>11.3e}")
+    if extra:
+        print(f"overrides: {' '.join(extra)}")
     sys.stdout.flush()
     return 0

@@ -44,6 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--steps", type=int, default=None, help="timed steps per case")
     bench.add_argument("--json", action="store_true", help="print one JSON list instead of a table")
     bench.add_argument("--threads", type=int, default=None, help="numba threads (default: all cores)")
+    bench.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a key of every bench case, e.g. bc=mdbc (for cost ratios)")
     return parser
 
 
@@ -149,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "run":
             return cmd_run(args)
         from .bench import run_bench
-        return run_bench(args.case, args.steps, args.json, args.threads)
+        return run_bench(args.case, args.steps, args.json, args.threads, args.overrides)
     except (CaseError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
