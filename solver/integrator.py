@@ -85,17 +85,13 @@ def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: f
 
 
 def variable_dt(h: float, cfl: float, ax: np.ndarray, ay: np.ndarray, az: np.ndarray,
-                visc_dt: np.ndarray, c0: float, v_max: float) -> float:
+                visc_dt: np.ndarray, c_max: float) -> float:
     """dt = CFL min(dt_f, dt_cv) (Monaghan & Kos 1999; Dominguez et al. 2022, eq. 24) [s].
 
-    dt_f = min_a sqrt(h / |F_a|), dt_cv = h / (max(c0, 10 v_max) + h max_ab |v_ab . r_ab| /
-    (r_ab^2 + eta^2)), with the reference sound speed c0 and the largest fluid speed v_max, as
-    DualSPHysics v5 does (JSphCpu::DtVariable): a weakly compressible flow keeps |v| < c0 / 10,
-    and c0 rather than the local c0 (rho/rho0)^3 keeps a few compressed particles from setting
-    the step of the whole run.
+    dt_f = min_a sqrt(h / |F_a|), dt_cv = h / (c_max + h max_ab |v_ab . r_ab| / (r_ab^2 + eta^2)).
     """
     f_max = math.sqrt(float(np.max(ax * ax + ay * ay + az * az))) if len(ax) else 0.0
     dt_f = math.sqrt(h / f_max) if f_max > 0.0 else math.inf
-    visc_max = float(np.max(visc_dt)) if len(visc_dt) else 0.0
-    dt_cv = h / (max(c0, 10.0 * v_max) + h * visc_max)
+    v_max = float(np.max(visc_dt)) if len(visc_dt) else 0.0
+    dt_cv = h / (c_max + h * v_max)
     return cfl * min(dt_f, dt_cv)

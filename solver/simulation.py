@@ -146,10 +146,8 @@ class Simulation:
     def _time_step(self) -> float:
         nf = self.nf
         r = self.rates
-        v = self.fs[3:6, :nf]
-        v_max = math.sqrt(float(np.max(np.einsum("ij,ij->j", v, v)))) if nf else 0.0
-        dt = integrator.variable_dt(self.d.h, self.case["cfl"], r[0, :nf], r[1, :nf], r[2, :nf], r[4, :nf],
-                                    self.d.c0, v_max)
+        c_max = float(np.max(self.fpc[1, :nf]))
+        dt = integrator.variable_dt(self.d.h, self.case["cfl"], r[0, :nf], r[1, :nf], r[2, :nf], r[4, :nf], c_max)
         guards.check_time_step(self, dt)
         return dt
 

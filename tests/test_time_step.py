@@ -24,26 +24,20 @@ def test_negative_h_swl_is_rejected():
         load_case(CASE, ["h_swl=-0.1"])
 
 
-H, CFL, C0 = 0.094, 0.2, 42.9
+H, CFL, C_MAX = 0.094, 0.2, 45.0
 
 
 def rates(n=5, accel=9.81, visc=0.0):
     return np.zeros(n), np.zeros(n), np.full(n, -accel), np.full(n, visc)
 
 
-def test_slow_flow_uses_c0_and_viscous_term():
+def test_sound_and_viscous_terms_set_the_step_of_a_slow_flow():
     ax, ay, az, visc = rates(visc=30.0)
-    dt = variable_dt(H, CFL, ax, ay, az, visc, C0, v_max=2.0)
-    assert dt == pytest.approx(CFL * H / (C0 + H * 30.0))
-
-
-def test_fast_flow_uses_ten_times_the_speed():
-    ax, ay, az, visc = rates()
-    dt = variable_dt(H, CFL, ax, ay, az, visc, C0, v_max=6.0)   # 10 v > c0
-    assert dt == pytest.approx(CFL * H / 60.0)
+    dt = variable_dt(H, CFL, ax, ay, az, visc, C_MAX)
+    assert dt == pytest.approx(CFL * H / (C_MAX + H * 30.0))
 
 
 def test_large_force_limits_the_step():
     ax, ay, az, visc = rates(accel=1.0e6)
-    dt = variable_dt(H, CFL, ax, ay, az, visc, C0, v_max=0.0)
+    dt = variable_dt(H, CFL, ax, ay, az, visc, C_MAX)
     assert dt == pytest.approx(CFL * math.sqrt(H / 1.0e6))
