@@ -65,27 +65,30 @@ presets:
       t_end: 6.0
       output_interval: 0.01
 
-  # SPHERIC Test 2 with the DualSPHysics reference configuration (h = 2 dp), resolution sweep.
+  # SPHERIC Test 2 (issue 7): the DualSPHysics v5.4 reference configuration (dp 0.047 m,
+  # h = 2 dp, c0 = 42.9 m/s, 6 s; all other keys in config/cases/spheric_test2.yaml) and a
+  # resolution sweep whose finest dp (0.035 m) takes about an hour on 2 cores; mDBC beside DBC
+  # at the reference dp (mDBC needs 3 layers across the 0.161 m box: dp <= 0.053 m). 4 runs.
+  # The tables put the reference run's row (data/experimental/spheric_test2/) beside ours.
   spheric2:
     case: spheric_test2
     axes:
-      dp: [0.047, 0.03, 0.02]
-    exclude: []
+      dp: [0.06, 0.047, 0.035]
+      bc: [dbc_all, mdbc]
+    exclude:
+      - {dp: 0.06, bc: mdbc}
+      - {dp: 0.035, bc: mdbc}
     fixed:
-      kappa: 1.1547005383792517   # 2 / sqrt(3): h = kappa sqrt(3) dp = 2 dp
-      alpha: 0.001
-      visco_bound_factor: 0.0
-      diffusion: fourtakas
-      delta: 0.1
-      cfl: 0.2
-      coef_sound: 20.0
       t_end: 6.0
       output_interval: 0.01
+    experimental:
+      required: true             # the point of this preset is the comparison with the measurements
     estimates:
-      ref_dp: 0.02
+      ref_dp: 0.047
       ref_kappa: 1.1547005383792517
-      ref_particles: 1.2e+5      # DualSPHysics SPHERIC2 run: 116,658 particles at h = 2 dp
-      ref_dt: 1.7e-4             # c0 = 20 sqrt(g 0.55), h = 0.04 m, CFL 0.2
+      ref_particles: 3.1e+4      # measured: 6,552 fluid + 24,327 boundary at dp 0.047 m
+      ref_dt: 3.4e-4             # [s] mean CFL step of the 6 s run at dp 0.047 m
+      particle_steps_per_s_per_thread: 2.2e+5
 
 # --- where things go (relative to the working directory; {preset} and {case} are filled in)
 results_dir: results/{preset}

@@ -25,10 +25,11 @@ rule metrics:
 
 
 rule tables:
-    """Tables 1-4 of Capasso et al. (2021) (and the SPHERIC Test 2 summary for that case)."""
+    """Tables 1-4 of Capasso et al. (2021) (and the SPHERIC Test 2 validation tables for that case)."""
     input:
         levels=COMBINED["levels"],
         pressures=COMBINED["pressures"],
+        diagnostics=COMBINED["diagnostics"],
     output:
         csv=TABLES["csv"],
         md=TABLES["md"],
@@ -107,3 +108,27 @@ rule wstar_heatmap:
         analysis=analysis_params(),
     script:
         "../scripts/figures.py"
+
+
+if "spheric_wstar" in FIGURES:
+
+    rule spheric_wstar:
+        """SPHERIC Test 2: W* at H1-H4 against dp, beside the DualSPHysics reference run."""
+        input:
+            table=f"{RESULTS}/tables/spheric_test2_levels.csv",
+        output:
+            png=report(
+                FIGURES["spheric_wstar"],
+                caption="../report/spheric_wstar.rst",
+                category="Figures",
+                subcategory="W* against resolution",
+                labels={"figure": "SPHERIC Test 2 W* against dp"},
+            ),
+        conda:
+            "../envs/dambreak.yaml"
+        log:
+            f"{LOGS}/spheric_wstar.log",
+        params:
+            axis="dp",
+        script:
+            "../scripts/spheric_figure.py"

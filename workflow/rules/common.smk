@@ -175,7 +175,8 @@ def heatmap_axes():
 HEATMAP_AXES = heatmap_axes()
 TABLE_NAMES = ["table1", "table2", "table3", "table4"]
 if SWEEP.case == "spheric_test2":
-    TABLE_NAMES.append("spheric_test2_summary")
+    # Tables 1-3 pick Capasso et al.'s runs and gauges; Table 4 (every gauge, every run) is generic
+    TABLE_NAMES = ["table4", "spheric_test2_levels", "spheric_test2_pressures", "spheric_test2_summary"]
 
 COMBINED = {
     "levels": f"{RESULTS}/levels.nc",
@@ -194,6 +195,8 @@ FIGURES = {
     "pressure": f"{RESULTS}/figures/pressure.png",
     "force": f"{RESULTS}/figures/force.png",
 }
+if SWEEP.case == "spheric_test2" and "dp" in SWEEP.axes:
+    FIGURES["spheric_wstar"] = f"{RESULTS}/figures/spheric_wstar.png"
 if HEATMAP_AXES:
     FIGURES["wstar"] = f"{RESULTS}/figures/wstar_heatmap.png"
 

@@ -3,7 +3,8 @@
 Thin call into ``analysis.tables``: ``paper_tables`` builds the tables from whatever runs
 exist (measured data when present, else the finest run as reference), ``write_tables`` writes
 CSV/Markdown/LaTeX; an HTML rendering is added here for the Snakemake report. For the SPHERIC
-Test 2 case the per-station summary (``spheric_summary``) is written as well.
+Test 2 case the validation tables of ``analysis.spheric`` (levels and pressures, one row per run
+beside the DualSPHysics reference run) and the per-station summary are written as well.
 """
 
 
@@ -26,31 +27,43 @@ def to_html(table) -> str:
     )
 
 
-def main(smk) -> None:
-    log = setup_logging(smk.log[0], "tables")
-    from analysis import experimental
+def spheric_tables(inputs, case, window, data_dir, required, log) -> dict:
+    """The SPHERIC Test 2 validation tables (analysis.spheric) and the per-station summary.
+
+    Without the measurements (and ``experimental.required`` false) each table is written empty,
+    with a note saying where the data were looked for.
+    """
+    from analysis import experimental, spheric
     from analysis import tables as T
-    from analysis._atomic import atomic_write_text
     from analysis.tableformat import Table
 
     import pandas as pd
 
+    names = ("spheric_test2_levels", "spheric_test2_pressures", "spheric_test2_summary")
+    if not (experimental.has_case_data(case, data_dir) or required):
+        log.warning("no measured data for %s: SPHERIC tables left empty", case)
+        note = f"no measured data for {case} in {experimental.data_dir(data_dir)}"
+        return {n: Table(n, "SPHERIC Test 2 (no measured data found)", pd.DataFrame(), [note])
+                for n in names}
+    obs = experimental.load_case(case, data_dir)
+    return {
+        names[0]: spheric.levels_table(inputs.levels, inputs.diagnostics, obs=obs, window=window),
+        names[1]: spheric.pressures_table(inputs.pressures, obs=obs, window=window),
+        names[2]: T.spheric_summary(inputs.levels, inputs.pressures, obs=obs, window=window),
+    }
+
+
+def main(smk) -> None:
+    log = setup_logging(smk.log[0], "tables")
+    from analysis import tables as T
+    from analysis._atomic import atomic_write_text
+
     p = smk.params.analysis
     case, data_dir, window = p["case"], data_dir_or_none(p), window_or_none(p)
     tables = T.paper_tables(smk.input.levels, obs=case, window=window, data_dir=data_dir)
-    if "spheric_test2_summary" in p["tables"]:
-        if experimental.has_case_data(case, data_dir) or p["required"]:
-            tables["spheric_test2_summary"] = T.spheric_summary(
-                smk.input.levels, smk.input.pressures, obs=case, window=window,
-                data_dir=data_dir,
-            )
-        else:
-            log.warning("no measured data for %s: summary table left empty", case)
-            tables["spheric_test2_summary"] = Table(
-                "spheric_test2_summary", "SPHERIC Test 2 summary (no measured data found)",
-                pd.DataFrame(columns=T.SUMMARY_COLUMNS),
-                [f"no measured data for {case} in {experimental.data_dir(data_dir)}"],
-            )
+    spheric = [n for n in p["tables"] if n.startswith("spheric_test2_")]
+    if spheric:
+        tables.update(spheric_tables(smk.input, case, window, data_dir, p["required"], log))
     missing = set(p["tables"]) - set(tables)
     if missing:
         raise RuntimeError(f"analysis.tables produced no {sorted(missing)}")
