@@ -5,10 +5,11 @@ runs end to end through ``snakemake`` at dp 0.12 / 0.1 m for the first 0.6 s of 
 against the real measurements (skipped when they are not in the data directory), and the
 physics of what comes out is checked: the front must reach H3 (x = 1.488 m, 0.5 m from the
 column) after the measured 0.194 s but within 0.25 s of it, and the reservoir gauge H4 must
-fall from the 0.55 m start.
+start at the depth of the particle column and fall.
 """
 import pandas as pd
 import pytest
+import xarray as xr
 import yaml
 
 from analysis import experimental, spheric
@@ -58,6 +59,10 @@ def test_short_spheric2_sweep_end_to_end(tmp_path):
     pressures = pd.read_csv(res / "tables" / "spheric_test2_pressures.csv", comment="#")
     assert {f"P{i} W*" for i in range(1, 9)} <= set(pressures.columns)
     assert (res / "figures" / "spheric_wstar.png").stat().st_size > 0
-    with_h4 = pd.read_csv(res / "metrics.csv")
-    h4 = with_h4[(with_h4["station"] == "H4")]
-    assert len(h4) == 2 and (h4["peak_sim"] > 0.5).all() and (h4["peak_sim"] < 0.6).all()
+    with xr.open_dataset(res / "levels.nc") as ds:
+        for dp in SHORT["axes"]["dp"]:
+            h4 = ds["water_level"].sel(dp=dp, bc="dbc_all", gauge="H4")
+            # the column is built round(0.55 / dp) particle layers deep, then it drains
+            depth = round(0.55 / dp) * dp
+            assert float(h4.isel(time=0)) == pytest.approx(depth, rel=0.03)
+            assert float(h4.sel(time=0.6, method="nearest")) < 0.8 * depth

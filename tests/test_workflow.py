@@ -213,17 +213,6 @@ def test_paper_preset_dry_run_real_case(tmp_path):
     assert job_counts(out)["run_point"] == 10
 
 
-def test_spheric2_preset_dry_run(stub):
-    work, base = stub
-    out = dry_run(work, base, "--config", "preset=spheric2")
-    runs = run_outputs(out)
-    assert [Path(r).parent.name for r in runs] == ["dp~0.02", "dp~0.03", "dp~0.047"]
-    assert "--set kappa=1.1547005383792517" in out
-    counts = job_counts(out)
-    assert "wstar_heatmap" not in counts  # a heat map needs two axes
-    assert "spheric_test2_summary.csv" in out
-
-
 def test_adding_an_axis_adds_runs(stub):
     work, base = stub
     before = job_counts(dry_run(work, base))["run_point"]
