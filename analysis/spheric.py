@@ -32,6 +32,7 @@ GAUGES = ("H1", "H2", "H3", "H4")
 ARRIVAL_GAUGES = ("H3", "H2", "H1")   # H4 lies in the reservoir and starts wet
 PROBES = tuple(f"P{i}" for i in range(1, 9))
 COST_KEYS = ("n_fluid", "n_boundary", "steps", "wall_time_s")
+COUNT_COLUMNS = ("fluid particles", "boundary particles", "steps")
 REFERENCE_FILE = (Path(__file__).resolve().parent.parent / "data" / "experimental" / "spheric_test2"
                   / "dualsphysics_v5.4.yaml")
 METRIC_NOTE = ("W* = Willmott index of agreement (paper eqs. 16-18), r = Pearson correlation, "
@@ -112,6 +113,8 @@ def levels_table(levels, diagnostics=None, obs=None, window=None, reference=None
     rows.append({"run": "measured (Kleefsman et al. 2005)",
                  **{f"{g} arrival [s]": measured.get(g, np.nan) for g in ARRIVAL_GAUGES}})
     frame = pd.DataFrame(rows, columns=_columns(rows, run_axes(da)))
+    for col in COUNT_COLUMNS:   # counts print as integers; n/a where a row has none
+        frame[col] = frame[col].round().astype("Int64")
     caption = (f"SPHERIC Test 2 water levels against the measurements, {_window_text(window)}. "
                f"{METRIC_NOTE}. Arrival = first time the level exceeds 0.01 m. Wall time on the "
                "machine that ran the sweep (threads as configured).")
@@ -173,7 +176,7 @@ def wstar_resolution_figure(table: Table, axis: str = "dp"):
         ax.set(title=gauge, xlabel=f"{axis} [mm]", ylabel="W* [-]", ylim=(0.0, 1.0))
         ax.invert_xaxis()   # finer resolution to the right
         ax.grid(alpha=0.3)
-    fig.axes[0].legend(fontsize=7)
+    fig.axes[0].legend(fontsize=7, loc="lower right")
     fig.suptitle("SPHERIC Test 2: index of agreement with the measured water levels")
     return fig
 
