@@ -69,10 +69,6 @@ def _cost_row(costs: dict[str, float], t_end: float) -> dict[str, float]:
             "wall / simulated s": wall / t_end if t_end else np.nan}
 
 
-def _open(data, var):
-    return None if data is None else as_dataarray(data, var)
-
-
 def _diagnostics(data) -> xr.Dataset | None:
     if data is None or isinstance(data, xr.Dataset):
         return data

@@ -20,6 +20,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = ROOT / "Snakefile"
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+import resources  # noqa: E402  (workflow/scripts/resources.py)
 import sweep  # noqa: E402  (workflow/scripts/sweep.py)
 
 # Tiny real run for the integration test: coarse dp, short t_end, a 2 x 2 grid (n_p x kappa).
@@ -172,11 +173,11 @@ def test_estimates_grow_with_resolution(tmp_path):
     cfg["preset"] = "paper"
     sw = sweep.resolve(cfg, str(tmp_path))
     est = sweep.apply_preset(cfg)["estimates"]
-    coarse = sweep.estimate(sw.point("bc~dbc/kappa~1/n_p~2"), est, threads=16)
-    fine = sweep.estimate(sw.point("bc~dbc/kappa~1/n_p~4"), est, threads=16)
+    coarse = resources.estimate(sw.point("bc~dbc/kappa~1/n_p~2"), est, threads=16)
+    fine = resources.estimate(sw.point("bc~dbc/kappa~1/n_p~4"), est, threads=16)
     assert fine["particles"] > coarse["particles"] and fine["mem_mb"] > coarse["mem_mb"]
     assert fine["runtime_min"] >= coarse["runtime_min"] >= est["runtime_min"]
-    retry = sweep.estimate(sw.point("bc~dbc/kappa~1/n_p~2"), est, threads=16, attempt=2)
+    retry = resources.estimate(sw.point("bc~dbc/kappa~1/n_p~2"), est, threads=16, attempt=2)
     assert retry["mem_mb"] > coarse["mem_mb"]
 
 

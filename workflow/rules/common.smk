@@ -8,6 +8,7 @@ from snakemake.utils import validate
 
 PROJECT_ROOT = workflow.basedir  # holds the Snakefile, config/, solver/ and analysis/
 sys.path.insert(0, os.path.join(PROJECT_ROOT, "workflow", "scripts"))
+import resources  # noqa: E402  (workflow/scripts/resources.py)
 import sweep as sweeplib  # noqa: E402  (workflow/scripts/sweep.py)
 
 
@@ -121,11 +122,11 @@ def run_sets(wildcards):
 
 
 def run_mem_mb(wildcards, threads, attempt):
-    return sweeplib.estimate(point_of(wildcards), ESTIMATES, threads, attempt)["mem_mb"]
+    return resources.estimate(point_of(wildcards), ESTIMATES, threads, attempt)["mem_mb"]
 
 
 def run_runtime(wildcards, threads, attempt):
-    return sweeplib.estimate(point_of(wildcards), ESTIMATES, threads, attempt)[
+    return resources.estimate(point_of(wildcards), ESTIMATES, threads, attempt)[
         "runtime_min"
     ]
 

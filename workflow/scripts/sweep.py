@@ -2,7 +2,8 @@
 
 Pure Python (no Snakemake import), so that it can be unit-tested and reused by scripts.
 The Snakefile calls :func:`resolve` once with the validated config; everything the rules need
-(run labels, ``--set`` arguments, resource estimates) comes from the returned :class:`Sweep`.
+(run labels, ``--set`` arguments) comes from the returned :class:`Sweep`; the cost model of a
+point is in ``resources.py``.
 
 Conventions
 -----------
@@ -262,9 +263,31 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
     the case file leaves at its default may then be an axis or fixed value too.
     """
     cfg = apply_preset(config)
-    name = cfg["preset"]
-    where = f"(preset {name!r})"
+    where = f"(preset {cfg['preset']!r})"
+    path, case = _load_case(cfg, basedir, where)
+    axes = _checked_axes(cfg.get("axes") or {}, where)
+    fixed = _checked_fixed(cfg.get("fixed") or {}, axes, where)
+    _check_resolution(axes, fixed, where)
+    checker = _CaseKeyChecker(case, path, case_defaults, bool(cfg.get("check_case_keys", True)))
+    case_values = {}
+    for axis, vals in axes.items():
+        for v in vals:
+            case_values[axis] = checker("axes", axis, v)
+    for key, val in fixed.items():
+        case_values[key] = checker("fixed", key, val)
+    exclude = cfg.get("exclude") or []
+    _check_exclude(exclude, axes, where)
 
+    sweep = Sweep(preset=cfg["preset"], case=case_name(cfg), case_file=path, axes=axes,
+                  exclude=exclude, fixed=fixed, s=float(cfg.get("s", 0.01)))
+    _add_points(sweep, case, case_values)
+    if not sweep.points:
+        raise SweepConfigError(f"exclude: every grid point is excluded {where}")
+    sweep._index()
+    return sweep
+
+
+def _load_case(cfg: dict, basedir: str, where: str) -> tuple[str, dict]:
     if not cfg.get("case"):
         raise SweepConfigError(f"case: no case given {where}")
     path = case_path(cfg, basedir)
@@ -274,12 +297,11 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
         case = yaml.safe_load(fh) or {}
     if not isinstance(case, dict):
         raise SweepConfigError(f"case: case file {path} is not a mapping")
+    return path, case
 
-    s = float(cfg.get("s", 0.01))
-    check_keys = bool(cfg.get("check_case_keys", True))
 
-    # ---- axes
-    raw_axes = cfg.get("axes") or {}
+def _checked_axes(raw_axes: dict, where: str) -> dict:
+    """Axes sorted by name, each a list of same-typed scalar values usable in a path."""
     axes = {}
     for axis in sorted(raw_axes):
         vals = raw_axes[axis]
@@ -311,9 +333,12 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
         axes[axis] = list(vals)
     if not axes:
         raise SweepConfigError(f"axes: the sweep needs at least one axis {where}")
+    return axes
 
-    # ---- fixed
-    fixed = dict(sorted(flatten(cfg.get("fixed") or {}).items()))
+
+def _checked_fixed(raw_fixed: dict, axes: dict, where: str) -> dict:
+    """Fixed keys, flattened to dotted names and sorted; scalars only, never also an axis."""
+    fixed = dict(sorted(flatten(raw_fixed).items()))
     for key, val in fixed.items():
         if not _KEY_OK.match(key):
             raise SweepConfigError(f"fixed.{key}: not a valid (dotted) key name {where}")
@@ -321,7 +346,11 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
             raise SweepConfigError(f"fixed.{key}: value must be a scalar, got {val!r} {where}")
         if key in axes:
             raise SweepConfigError(f"fixed.{key}: is also an axis (axes.{key}) {where}")
+    return fixed
 
+
+def _check_resolution(axes: dict, fixed: dict, where: str) -> None:
+    """The resolution is n_p or dp (not both); n_p values are positive numbers."""
     res_keys = [k for k in (RESOLUTION_AXIS, "dp") if k in axes or k in fixed]
     if len(res_keys) > 1:
         raise SweepConfigError(
@@ -334,40 +363,43 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
                 if _kind(v) != "number" or v <= 0:
                     raise SweepConfigError(f"{src}.{RESOLUTION_AXIS}: must be positive numbers, got {v!r}")
 
-    # ---- check keys and types against the case file
-    def check(src: str, key: str, val):
+
+@dataclass
+class _CaseKeyChecker:
+    """Checks a sweep key against the case file (or the solver defaults); returns the case value."""
+
+    case: dict
+    path: str
+    defaults: dict | None
+    strict: bool
+
+    def __call__(self, src: str, key: str, val):
         ckey = "dp" if key == RESOLUTION_AXIS else key
         try:
-            current = lookup(case, ckey)
+            current = lookup(self.case, ckey)
         except KeyError:
-            if case_defaults and ckey in case_defaults:
-                current = case_defaults[ckey]
-            elif check_keys:
-                known = ", ".join(sorted({k for k, v in case.items() if not isinstance(v, dict)}
-                                         | set(case_defaults or ())))
+            if self.defaults and ckey in self.defaults:
+                current = self.defaults[ckey]
+            elif self.strict:
+                known = ", ".join(sorted({k for k, v in self.case.items() if not isinstance(v, dict)}
+                                         | set(self.defaults or ())))
                 raise SweepConfigError(
-                    f"{src}.{key}: {ckey!r} is not a key of case file {path}; known keys: {known}"
+                    f"{src}.{key}: {ckey!r} is not a key of case file {self.path}; known keys: {known}"
                 ) from None
             else:
                 return None
         if key == RESOLUTION_AXIS:
             return current
-        if current is not None and check_keys and _kind(current) != _kind(val):
+        if current is not None and self.strict and _kind(current) != _kind(val):
             raise SweepConfigError(
                 f"{src}.{key}: value {val!r} is a {_kind(val)} but the case file has "
                 f"{current!r} ({_kind(current)})"
             )
         return current
 
-    case_values = {}
-    for axis, vals in axes.items():
-        for v in vals:
-            case_values[axis] = check("axes", axis, v)
-    for key, val in fixed.items():
-        case_values[key] = check("fixed", key, val)
 
-    # ---- exclude
-    exclude = cfg.get("exclude") or []
+def _check_exclude(exclude: list, axes: dict, where: str) -> None:
+    """Every exclude entry names axes of the sweep and values among theirs."""
     for i, entry in enumerate(exclude):
         if not isinstance(entry, dict) or not entry:
             raise SweepConfigError(f"exclude[{i}]: must be a non-empty mapping axis -> value")
@@ -383,27 +415,20 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
                         f"exclude[{i}].{axis}: value {w!r} is not among axes.{axis} = {axes[axis]} {where}"
                     )
 
-    sweep = Sweep(
-        preset=name,
-        case=case_name(cfg),
-        case_file=path,
-        axes=axes,
-        exclude=exclude,
-        fixed=fixed,
-        s=s,
-    )
 
-    names = list(axes)
-    for combo in itertools.product(*(axes[a] for a in names)):
+def _add_points(sweep: Sweep, case: dict, case_values: dict) -> None:
+    """The Cartesian product of the axes minus the excluded points, with their solver arguments."""
+    names = list(sweep.axes)
+    for combo in itertools.product(*(sweep.axes[a] for a in names)):
         values = dict(zip(names, combo))
         label = "/".join(f"{a}~{format_label(v)}" for a, v in values.items())
-        if any(_matches(values, e) for e in exclude):
+        if any(_matches(values, e) for e in sweep.exclude):
             sweep.excluded.append(label)
             continue
-        run = dict(fixed)
+        run = dict(sweep.fixed)
         run.update(values)
         if RESOLUTION_AXIS in run:
-            run["dp"] = dp_from_n_p(s, run.pop(RESOLUTION_AXIS))
+            run["dp"] = dp_from_n_p(sweep.s, run.pop(RESOLUTION_AXIS))
             case_values.setdefault("dp", lookup(case, "dp") if "dp" in case else None)
         sets = [(k, format_cli(v, case_values.get(k))) for k, v in sorted(run.items())]
         params = {}
@@ -416,10 +441,6 @@ def resolve(config: dict, basedir: str, case_defaults: dict | None = None) -> Sw
                 except KeyError:
                     params[key] = None
         sweep.points.append(Point(label=label, values=values, sets=sets, params=params))
-    if not sweep.points:
-        raise SweepConfigError(f"exclude: every grid point is excluded {where}")
-    sweep._index()
-    return sweep
 
 
 def validate_points(sweep: Sweep, check) -> None:
@@ -440,47 +461,3 @@ def validate_points(sweep: Sweep, check) -> None:
             f"{len(problems)} of {len(sweep.points)} grid points would be rejected by the solver "
             f"(check_case_values):\n" + "\n".join(problems)
         )
-
-
-# ----------------------------------------------------------------------------- estimates
-
-
-def estimate(point: Point, est: dict, threads: int = 1, attempt: int = 1) -> dict:
-    """Rough cost model for scheduling: {'particles', 'steps', 'runtime_min', 'mem_mb'}.
-
-    particles ~ ref_particles * (ref_dp / dp)^3; steps ~ t_end / dt with dt ~ ref_dt * (dp / ref_dp)
-    * (kappa / ref_kappa); neighbour work ~ kappa^3. Runtime and memory grow with `attempt` so that
-    a retried job (after a cluster timeout) asks for more.
-    """
-    p = point.params
-    dp = float(p.get("dp") or est["ref_dp"])
-    kappa = float(p.get("kappa") or est.get("ref_kappa", 1.0))
-    t_end = float(p.get("t_end") or est.get("ref_t_end", 1.0))
-    ref_dp = float(est["ref_dp"])
-    ref_kappa = float(est.get("ref_kappa", 1.0))
-    particles = float(est["ref_particles"]) * (ref_dp / dp) ** 3
-    dt = float(est["ref_dt"]) * (dp / ref_dp) * (kappa / ref_kappa)
-    steps = t_end / dt
-    work = particles * steps * (kappa / ref_kappa) ** 3
-    rate = float(est["particle_steps_per_s_per_thread"]) * max(
-        1.0, threads * float(est.get("parallel_efficiency", 0.8))
-    )
-    seconds = work / rate * float(est.get("runtime_safety", 2.0)) + 60.0 * float(
-        est.get("startup_min", 2.0)
-    )
-    runtime_min = math.ceil(seconds / 60.0) * attempt
-    runtime_min = int(
-        min(max(runtime_min, int(est.get("runtime_min", 5))), int(est.get("runtime_max", 10080)))
-    )
-    mem_mb = int(
-        math.ceil(
-            (float(est.get("mem_base_mb", 1000)) + particles * float(est.get("bytes_per_particle", 2000)) / 1e6)
-            * attempt
-        )
-    )
-    return {
-        "particles": int(particles),
-        "steps": int(steps),
-        "runtime_min": runtime_min,
-        "mem_mb": mem_mb,
-    }
