@@ -178,6 +178,8 @@ def validate_case(case: dict[str, Any], source: str = "case") -> None:
 def _check_parameter(name: str, value: Any) -> list[str]:
     spec = PARAMETERS[name]
     number = spec.kind in (int, float)
+    if spec.kind is bool:
+        return [] if isinstance(value, bool) else [f"{name}={value!r}: expected true or false ({spec.doc})"]
     if isinstance(value, bool) or (number and not isinstance(value, (int, float))) or \
             (not number and not isinstance(value, spec.kind)) or (spec.kind is int and isinstance(value, float)):
         return [f"{name}={value!r}: expected {spec.kind.__name__} ({spec.doc})"]

@@ -1,29 +1,57 @@
-"""Cell-linked lists: a uniform grid of cells of side 2h, particles reordered by cell.
+"""Cell-linked lists: a uniform grid of cells of side 2h / CELL_DIVISIONS, particles reordered by cell.
 
 Monaghan & Lattanzio 1985 (linked lists); Dominguez et al. 2011, Int. J. Numer. Meth. Fluids 67,
-2026 (cell-sorted arrays as in DualSPHysics).  Cell c = cx + nx (cy + ny cz); one empty cell of
-padding on every side lets neighbour loops run without bounds checks, and the three cells
-(cx-1..cx+1) of a row are contiguous, so a particle visits 9 index ranges, not 27 cells.
+2026 (cell-sorted arrays as in DualSPHysics).  Cell c = cx + nx (cy + ny cz).
+
+Why cells smaller than the support: with cells of side 2h a particle checks the 27 cells around
+it, a volume of (6h)^3 = 216 h^3, for neighbours within a sphere of 33.5 h^3: 84 % of the distance
+checks find nothing, and at h = 2 dp those checks cost more than the physics.  With cells of side
+2h / D and the stencil of ``neighbour_rows`` (only the rows of cells that reach within 2h of the
+particle, each trimmed in x to the cells that do), the checked volume shrinks towards the sphere.
+
+``CELL_DIVISIONS`` padding cells on every side let the stencil run without bounds checks, and the
+cells of one x-row are contiguous in the sorted arrays, so one row is one index range.
 Particles outside the grid, or flagged invalid, go to a last "excluded" bin.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
 
+# cells per support radius 2h (measured on SPHERIC Test 2 mid-impact; see README, Performance)
+CELL_DIVISIONS = 2
+# most stencil rows a point can have: (2 D + 1)^2
+MAX_ROWS = (2 * CELL_DIVISIONS + 1) ** 2
+
+
+class GridArgs(NamedTuple):
+    """The grid as the compiled loops see it (one argument instead of nine)."""
+
+    ox: float          # origin of the region that holds particles [m]
+    oy: float
+    oz: float
+    inv_size: float    # 1 / cell side [1/m]
+    nx: int            # cells per axis, padding included
+    ny: int
+    nz: int
+    pad: int           # padding cells per side (= CELL_DIVISIONS)
+    reach: float       # support radius 2h in cell units (= CELL_DIVISIONS)
+
 
 @dataclass(frozen=True)
 class Grid:
-    """Uniform cell grid; cell (cx, cy, cz) covers origin + (c - 1) * size ... origin + c * size."""
+    """Uniform cell grid; cell (cx, cy, cz) covers origin + (c - pad) * size ... origin + (c - pad + 1) * size."""
 
     origin: tuple[float, float, float]
     size: float
     nx: int
     ny: int
     nz: int
+    pad: int = CELL_DIVISIONS
 
     @property
     def ncells(self) -> int:
@@ -32,41 +60,102 @@ class Grid:
     @property
     def upper(self) -> tuple[float, float, float]:
         """Upper corner of the region that holds particles [m]."""
-        return tuple(o + (n - 2) * self.size for o, n in zip(self.origin, (self.nx, self.ny, self.nz)))
+        return tuple(o + (n - 2 * self.pad) * self.size for o, n in zip(self.origin, (self.nx, self.ny, self.nz)))
+
+    def args(self) -> GridArgs:
+        return GridArgs(self.origin[0], self.origin[1], self.origin[2], 1.0 / self.size,
+                        self.nx, self.ny, self.nz, self.pad, float(self.pad))
 
 
-def make_grid(lower: np.ndarray, upper: np.ndarray, cell_size: float) -> Grid:
-    """Grid covering [lower, upper] with cells of at least cell_size, plus one padding cell per side."""
-    counts = [max(1, math.ceil((u - lo) / cell_size)) + 2 for lo, u in zip(lower, upper)]
-    return Grid(tuple(float(v) for v in lower), float(cell_size), *counts)
+def make_grid(lower: np.ndarray, upper: np.ndarray, support: float, divisions: int = CELL_DIVISIONS) -> Grid:
+    """Grid covering [lower, upper] with cells of side support / divisions, plus `divisions` padding cells per side."""
+    size = support / divisions
+    counts = [max(1, math.ceil((u - lo) / size)) + 2 * divisions for lo, u in zip(lower, upper)]
+    return Grid(tuple(float(v) for v in lower), float(size), *counts, pad=divisions)
 
 
 @njit(cache=True, inline="always")
-def point_cell(x, y, z, ox, oy, oz, inv_size, nx, ny, nz):
-    """Cell index of a point, or -1 outside the grid."""
-    fx = (x - ox) * inv_size
-    fy = (y - oy) * inv_size
-    fz = (z - oz) * inv_size
-    if fx < 0.0 or fx >= nx - 2 or fy < 0.0 or fy >= ny - 2 or fz < 0.0 or fz >= nz - 2:
+def cell_of(x, y, z, g):
+    """Cell index of a point, or -1 outside the region that holds particles."""
+    fx = (x - g.ox) * g.inv_size
+    fy = (y - g.oy) * g.inv_size
+    fz = (z - g.oz) * g.inv_size
+    inner = g.nx - 2 * g.pad, g.ny - 2 * g.pad, g.nz - 2 * g.pad
+    if fx < 0.0 or fx >= inner[0] or fy < 0.0 or fy >= inner[1] or fz < 0.0 or fz >= inner[2]:
         return -1
-    return (int(fx) + 1) + nx * ((int(fy) + 1) + ny * (int(fz) + 1))
+    return (int(fx) + g.pad) + g.nx * ((int(fy) + g.pad) + g.ny * (int(fz) + g.pad))
+
+
+@njit(cache=True, inline="always")
+def _gap(k, f):
+    """Distance (cell units) from coordinate f to the cell slab [k, k + 1)."""
+    return max(0.0, k - f, f - (k + 1.0))
+
+
+@njit(cache=True)
+def neighbour_rows(x, y, z, g, rows):
+    """The index ranges of cells that may hold neighbours within 2h of a point; returns their count.
+
+    rows[k, 0] .. rows[k, 1] - 1 are the cells of row k: a row (fixed cy, cz) is skipped when it lies
+    2h or more from the point, and trimmed in x to the cells that come within 2h.  A point outside the
+    grid has no rows.  Every pair loop uses this one stencil (a superset: pairs still test r < 2h).
+    """
+    if cell_of(x, y, z, g) < 0:
+        return 0
+    fx = (x - g.ox) * g.inv_size + g.pad
+    fy = (y - g.oy) * g.inv_size + g.pad
+    fz = (z - g.oz) * g.inv_size + g.pad
+    cx, cy, cz = int(fx), int(fy), int(fz)
+    reach2 = g.reach * g.reach
+    n = 0
+    for kz in range(cz - g.pad, cz + g.pad + 1):
+        gz = _gap(kz, fz)
+        for ky in range(cy - g.pad, cy + g.pad + 1):
+            gy = _gap(ky, fy)
+            rest = reach2 - gz * gz - gy * gy
+            if rest <= 0.0:
+                continue
+            half = math.sqrt(rest)
+            lo = max(int(fx - half), cx - g.pad)
+            hi = min(int(fx + half), cx + g.pad)
+            base = (kz * g.ny + ky) * g.nx
+            rows[n, 0] = base + lo
+            rows[n, 1] = base + hi + 1
+            n += 1
+    return n
+
+
+@njit(cache=True, inline="always")
+def count_in_box(c, start, g):
+    """Particles (of the set whose cell starts are `start`) in the (2 pad + 1)^3 cells around cell c.
+
+    A cheap superset test, no square roots: used to skip particles with nothing near them.
+    """
+    total = 0
+    for kz in range(-g.pad, g.pad + 1):
+        for ky in range(-g.pad, g.pad + 1):
+            base = c + (kz * g.ny + ky) * g.nx
+            total += start[base + g.pad + 1] - start[base - g.pad]
+    return total
+
+
+@njit(cache=True)
+def fluid_in_rows(rows, n, start):
+    """Number of particles (of the set whose cell starts are `start`) in the first n rows."""
+    total = 0
+    for k in range(n):
+        total += start[rows[k, 1]] - start[rows[k, 0]]
+    return total
 
 
 @njit(cache=True, parallel=True)
-def assign_cells(x, y, z, rho, n, ox, oy, oz, inv_size, nx, ny, nz, rho_min, rho_max, cell):
+def assign_cells(x, y, z, rho, n, g, rho_min, rho_max, cell):
     """Cell index of each particle; the excluded bin (nx*ny*nz) for those outside or out of range."""
-    excluded = nx * ny * nz
+    excluded = g.nx * g.ny * g.nz
     for i in prange(n):
-        fx = (x[i] - ox) * inv_size
-        fy = (y[i] - oy) * inv_size
-        fz = (z[i] - oz) * inv_size
+        c = cell_of(x[i], y[i], z[i], g)
         r = rho[i]
-        ok = (fx >= 0.0) and (fx < nx - 2) and (fy >= 0.0) and (fy < ny - 2) and \
-             (fz >= 0.0) and (fz < nz - 2) and (r >= rho_min) and (r <= rho_max)
-        if ok:
-            cell[i] = (int(fx) + 1) + nx * ((int(fy) + 1) + ny * (int(fz) + 1))
-        else:
-            cell[i] = excluded
+        cell[i] = c if (c >= 0 and r >= rho_min and r <= rho_max) else excluded
 
 
 @njit(cache=True)
@@ -106,7 +195,7 @@ def gather_cells(cell, order, n, dst):
 
 
 class CellList:
-    """Sorts one particle set (a 2-D float array of rows, plus int rows) by cell, in place."""
+    """Sorts one particle set (a 2-D float array of rows, plus int rows) by cell."""
 
     def __init__(self, grid: Grid, n: int):
         self.grid = grid
@@ -117,18 +206,15 @@ class CellList:
 
     def sort(self, data: np.ndarray, scratch: np.ndarray, n: int, rho_row: int, rho_range: tuple,
              ints: np.ndarray | None = None, int_scratch: np.ndarray | None = None) -> int:
-        """Reorder the first n columns of data (and ints) by cell; returns the count not excluded.
+        """Write the first n columns of data (and ints) sorted by cell into the scratch arrays.
 
-        Sorted values are written to scratch, then copied back, so callers keep their arrays.
+        Returns the count not excluded.  The caller swaps data and scratch (no copy back).
         """
-        g = self.grid
-        assign_cells(data[0], data[1], data[2], data[rho_row], n, g.origin[0], g.origin[1], g.origin[2],
-                     1.0 / g.size, g.nx, g.ny, g.nz, rho_range[0], rho_range[1], self.cell)
-        counting_sort(self.cell, n, g.ncells + 1, self.start, self.order)
+        g = self.grid.args()
+        assign_cells(data[0], data[1], data[2], data[rho_row], n, g, rho_range[0], rho_range[1], self.cell)
+        counting_sort(self.cell, n, self.grid.ncells + 1, self.start, self.order)
         gather_rows(data, self.order, n, scratch)
-        data[:, :n] = scratch[:, :n]
         if ints is not None:
             gather_rows(ints, self.order, n, int_scratch)
-            ints[:, :n] = int_scratch[:, :n]
         gather_cells(self.cell, self.order, n, self.sorted_cell)
-        return int(self.start[g.ncells])
+        return int(self.start[self.grid.ncells])

@@ -57,6 +57,9 @@ PARAMETERS: dict[str, Parameter] = {
                      above=0.0, maximum=1.0),
     "integrator": Parameter("symplectic", str, "time integrator ([DSPH] StepAlgorithm=2)",
                             choices=("symplectic",)),
+    "mdbc_corrector": Parameter(False, bool, "recompute the mDBC boundary densities in the symplectic corrector too; "
+                                "false = once per step, in the predictor, and the corrector reuses them: DualSPHysics' "
+                                "default ([DSPH] JSphCpuSingle::Interaction_Forces, MdbcCorrector = false)"),
     "rho0": Parameter(1000.0, float, "reference density of water [kg/m^3]", above=0.0),
     "gravity": Parameter(9.81, float, "gravitational acceleration, acting along -z [m/s^2]", minimum=0.0),
     "rho_min": Parameter(700.0, float, "fluid density below which a particle is excluded [kg/m^3] "

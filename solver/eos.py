@@ -49,8 +49,9 @@ def tait_sound_speed(rho, rho0, c0):
 
 
 @njit(cache=True, parallel=True)
-def pressure_and_sound_speed(rho, n, rho0, b, c0, p_out, c_out):
-    """Fill p and c for the first n particles (one pass, so pairs need no EOS evaluation)."""
+def pressure_and_sound_speed(rho, n, rho0, b, c0, p_out, c_out, inv_rho_out):
+    """Fill p, c and 1/rho for the first n particles (one pass, so pairs need no EOS evaluation)."""
     for i in prange(n):
         p_out[i] = tait_pressure(rho[i], rho0, b)
         c_out[i] = tait_sound_speed(rho[i], rho0, c0)
+        inv_rho_out[i] = 1.0 / rho[i]

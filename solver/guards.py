@@ -21,8 +21,9 @@ import numpy as np
 from numba import njit
 
 from .defaults import DT_MIN_FACTOR
+from .state import AX, AY, AZ, BODY, C, RHO, SAVED, VISC_DT, VX, VY, VZ, X, Y, Z
 
-FLUID_CHECKED_ROWS = 7      # position, velocity, density
+FLUID_CHECKED_ROWS = RHO + 1      # position, velocity, density
 FLUID_ROW_NAMES = ("x", "y", "z", "vx", "vy", "vz", "rho")
 
 
@@ -83,24 +84,24 @@ def check_finite(sim, stage: str) -> None:
     if i >= 0:
         fs = sim.fs
         value = float(fs[k, i])
-        pos = (fs[0, i], fs[1, i], fs[2, i])
-        # rows 7-9 hold the position at the start of the step (saved by the predictor)
-        last = (fs[7, i], fs[8, i], fs[9, i])
+        pos = (fs[X, i], fs[Y, i], fs[Z, i])
+        # the position at the start of the step (saved by the predictor)
+        last = (fs[SAVED + X, i], fs[SAVED + Y, i], fs[SAVED + Z, i])
         where = _fmt(pos) if all(math.isfinite(v) for v in pos) else f"{_fmt(pos)}, at the step's start {_fmt(last)}"
         pid = int(sim.fid[0, i])
         raise PhysicsError(
             f"non-finite fluid {FLUID_ROW_NAMES[k]} = {value!r} after the {stage} {_where(sim)}: "
-            f"fluid particle {pid} (initial index) at {where}, rho = {fs[6, i]:.6g} kg/m^3, "
-            f"v = ({fs[3, i]:.6g}, {fs[4, i]:.6g}, {fs[5, i]:.6g}) m/s",
+            f"fluid particle {pid} (initial index) at {where}, rho = {fs[RHO, i]:.6g} kg/m^3, "
+            f"v = ({fs[VX, i]:.6g}, {fs[VY, i]:.6g}, {fs[VZ, i]:.6g}) m/s",
             kind="nonfinite", step=sim.steps, time=sim.t, particle=pid,
             position=pos if all(math.isfinite(v) for v in pos) else last)
-    k, i = first_nonfinite(sim.bs[6:7], 1, sim.nb)
+    k, i = first_nonfinite(sim.bs[RHO:RHO + 1], 1, sim.nb)
     if i >= 0:
         bs = sim.bs
-        pos = (bs[0, i], bs[1, i], bs[2, i])
+        pos = (bs[X, i], bs[Y, i], bs[Z, i])
         raise PhysicsError(
-            f"non-finite boundary density {float(bs[6, i])!r} after the {stage} {_where(sim)}: boundary particle {i} "
-            f"(body {int(sim.bi[0, i])}) at {_fmt(pos)}",
+            f"non-finite boundary density {float(bs[RHO, i])!r} after the {stage} {_where(sim)}: boundary particle {i} "
+            f"(body {int(sim.bi[BODY, i])}) at {_fmt(pos)}",
             kind="nonfinite", step=sim.steps, time=sim.t, particle=-1, position=pos)
 
 
@@ -112,9 +113,9 @@ def record_excluded(sim, active: int) -> None:
     sl = slice(active, sim.nf)
     lo = np.asarray(g.origin)
     hi = np.asarray(g.upper)
-    pos = fs[0:3, sl]
+    pos = fs[X:Z + 1, sl]
     inside = np.all((pos >= lo[:, None]) & (pos < hi[:, None]), axis=0)
-    rho = fs[6, sl]
+    rho = fs[RHO, sl]
     in_range = (rho >= c["rho_min"]) & (rho <= c["rho_max"])
     n_domain = int(np.count_nonzero(~inside))
     sim.excluded_domain += n_domain
@@ -127,15 +128,15 @@ def record_excluded(sim, active: int) -> None:
     if n_domain and inside[0]:
         j = int(np.argmin(inside))
     i = active + j
-    p = (fs[0, i], fs[1, i], fs[2, i])
+    p = (fs[X, i], fs[Y, i], fs[Z, i])
     reason = (f"left the domain {_fmt(lo)}..{_fmt(hi)}" if not inside[j] else
-              f"density {fs[6, i]:.6g} kg/m^3 outside rho_min..rho_max = {c['rho_min']:g}..{c['rho_max']:g}")
+              f"density {fs[RHO, i]:.6g} kg/m^3 outside rho_min..rho_max = {c['rho_min']:g}..{c['rho_max']:g}")
     pid = int(sim.fid[0, i])
     raise PhysicsError(
         f"{total} of {sim.n_fluid0} fluid particles excluded ({total / sim.n_fluid0:.3%} > "
         f"max_excluded_fraction = {limit:g}) {_where(sim)} ({sim.excluded_domain} left the domain, "
         f"{sim.excluded_density} out of the density range); among the latest: fluid particle {pid} (initial index) "
-        f"at {_fmt(p)}, v = ({fs[3, i]:.6g}, {fs[4, i]:.6g}, {fs[5, i]:.6g}) m/s, {reason}",
+        f"at {_fmt(p)}, v = ({fs[VX, i]:.6g}, {fs[VY, i]:.6g}, {fs[VZ, i]:.6g}) m/s, {reason}",
         kind="excluded", step=sim.steps, time=sim.t, particle=pid, position=p)
 
 
@@ -145,9 +146,9 @@ def check_time_step(sim, dt: float) -> None:
         return
     n, r, h = sim.nf, sim.rates, sim.d.h
     finite_or_inf = lambda a: np.where(np.isfinite(a), a, np.inf)   # noqa: E731  (a NaN limits most)
-    force2 = finite_or_inf(r[0, :n] ** 2 + r[1, :n] ** 2 + r[2, :n] ** 2)
-    visc = finite_or_inf(r[4, :n])
-    sound = finite_or_inf(sim.fpc[1, :n])
+    force2 = finite_or_inf(r[AX, :n] ** 2 + r[AY, :n] ** 2 + r[AZ, :n] ** 2)
+    visc = finite_or_inf(r[VISC_DT, :n])
+    sound = finite_or_inf(sim.fpc[C, :n])
     i_f, i_v, i_c = int(np.argmax(force2)), int(np.argmax(visc)), int(np.argmax(sound))
     dt_f = math.sqrt(h / math.sqrt(force2[i_f])) if force2[i_f] > 0 else math.inf
     dt_cv = h / (sound[i_c] + h * visc[i_v])
@@ -158,9 +159,9 @@ def check_time_step(sim, dt: float) -> None:
     else:
         i, what = i_c, f"the largest sound speed, c = {sound[i_c]:.4g} m/s"
     fs = sim.fs
-    p = (fs[0, i], fs[1, i], fs[2, i])
+    p = (fs[X, i], fs[Y, i], fs[Z, i])
     pid = int(sim.fid[0, i])
     raise PhysicsError(
         f"time step {dt:.4g} s below dt_min = {sim.dt_min:.4g} s {_where(sim)}; limited by fluid particle {pid} "
-        f"(initial index) at {_fmt(p)}, {what}, rho = {fs[6, i]:.6g} kg/m^3",
+        f"(initial index) at {_fmt(p)}, {what}, rho = {fs[RHO, i]:.6g} kg/m^3",
         kind="dt_min", step=sim.steps, time=sim.t, particle=pid, position=p)

@@ -8,7 +8,7 @@ Comp. Part. Mech. 9, 867, eqs. 21-23:
 Boundary densities follow the same density update and are kept >= rho0, as DualSPHysics does to
 keep walls from attracting fluid.
 
-Fluid state array rows: 0-2 position, 3-5 velocity, 6 density; rows 7-13 hold the state at t^n.
+State rows are named in solver/state.py; the fluid's rows SAVED.. hold the state at t^n.
 """
 from __future__ import annotations
 
@@ -17,10 +17,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-FLUID_ROWS = 14
-# boundary rows: 0-2 position, 3-5 velocity, 6 density, 7 density at t^n, 8 initial z,
-# 9-11 ghost-node offset (mDBC); int rows: 0 body index, 1 gate flag, 2 treatment (DBC/mDBC)
-BOUND_ROWS = 12
+from .state import RHO, RHO_N, SAVED, VX, VY, VZ, X, Y, Z, Z0
 
 
 @njit(cache=True, parallel=True)
@@ -28,15 +25,15 @@ def predict_fluid(n, s, ax, ay, az, drho, dt):
     """Save the state at t^n and advance half a step with the rates at t^n."""
     half = 0.5 * dt
     for i in prange(n):
-        for k in range(7):
-            s[7 + k, i] = s[k, i]
-        s[0, i] += half * s[3, i]
-        s[1, i] += half * s[4, i]
-        s[2, i] += half * s[5, i]
-        s[3, i] += half * ax[i]
-        s[4, i] += half * ay[i]
-        s[5, i] += half * az[i]
-        s[6, i] += half * drho[i]
+        for k in range(SAVED):
+            s[SAVED + k, i] = s[k, i]
+        s[X, i] += half * s[VX, i]
+        s[Y, i] += half * s[VY, i]
+        s[Z, i] += half * s[VZ, i]
+        s[VX, i] += half * ax[i]
+        s[VY, i] += half * ay[i]
+        s[VZ, i] += half * az[i]
+        s[RHO, i] += half * drho[i]
 
 
 @njit(cache=True, parallel=True)
@@ -44,33 +41,34 @@ def correct_fluid(n, s, ax, ay, az, drho, dt):
     """Full step from t^n with the rates at t^{n+1/2}."""
     half = 0.5 * dt
     for i in prange(n):
-        eps = -drho[i] / s[6, i] * dt
-        s[6, i] = s[13, i] * (2.0 - eps) / (2.0 + eps)
-        vx = s[10, i] + dt * ax[i]
-        vy = s[11, i] + dt * ay[i]
-        vz = s[12, i] + dt * az[i]
-        s[0, i] = s[7, i] + half * (s[10, i] + vx)
-        s[1, i] = s[8, i] + half * (s[11, i] + vy)
-        s[2, i] = s[9, i] + half * (s[12, i] + vz)
-        s[3, i] = vx
-        s[4, i] = vy
-        s[5, i] = vz
+        eps = -drho[i] / s[RHO, i] * dt
+        s[RHO, i] = s[SAVED + RHO, i] * (2.0 - eps) / (2.0 + eps)
+        vx0, vy0, vz0 = s[SAVED + VX, i], s[SAVED + VY, i], s[SAVED + VZ, i]
+        vx = vx0 + dt * ax[i]
+        vy = vy0 + dt * ay[i]
+        vz = vz0 + dt * az[i]
+        s[X, i] = s[SAVED + X, i] + half * (vx0 + vx)
+        s[Y, i] = s[SAVED + Y, i] + half * (vy0 + vy)
+        s[Z, i] = s[SAVED + Z, i] + half * (vz0 + vz)
+        s[VX, i] = vx
+        s[VY, i] = vy
+        s[VZ, i] = vz
 
 
 @njit(cache=True, parallel=True)
 def predict_boundary(n, s, drho, dt, rho0):
-    """Half-step density update of boundary particles, saving rho^n in row 7."""
+    """Half-step density update of boundary particles, saving rho^n in row RHO_N."""
     for i in prange(n):
-        s[7, i] = s[6, i]
-        s[6, i] = max(rho0, s[6, i] + 0.5 * dt * drho[i])
+        s[RHO_N, i] = s[RHO, i]
+        s[RHO, i] = max(rho0, s[RHO, i] + 0.5 * dt * drho[i])
 
 
 @njit(cache=True, parallel=True)
 def correct_boundary(n, s, drho, dt, rho0):
     """Full-step density update of boundary particles (symplectic density rule)."""
     for i in prange(n):
-        eps = -drho[i] / s[6, i] * dt
-        s[6, i] = max(rho0, s[7, i] * (2.0 - eps) / (2.0 + eps))
+        eps = -drho[i] / s[RHO, i] * dt
+        s[RHO, i] = max(rho0, s[RHO_N, i] * (2.0 - eps) / (2.0 + eps))
 
 
 def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: float, lift: float) -> None:
@@ -80,8 +78,8 @@ def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: f
     if rise >= lift:
         rise, speed = lift, 0.0
     mask = gate[:n] == 1
-    s[2, :n][mask] = s[8, :n][mask] + rise
-    s[5, :n][mask] = speed
+    s[Z, :n][mask] = s[Z0, :n][mask] + rise
+    s[VZ, :n][mask] = speed
 
 
 def variable_dt(h: float, cfl: float, ax: np.ndarray, ay: np.ndarray, az: np.ndarray,

@@ -40,3 +40,18 @@ def wendland_grad_factor(q, a_d, h):
         return 0.0
     t = 1.0 - 0.5 * q
     return -5.0 * a_d * t * t * t / (h * h)
+
+
+@njit(cache=True, inline="always")
+def wendland_grad_factor_unchecked(q, a_d, h):
+    """F(q) as ``wendland_grad_factor`` for 0 <= q <= 2, without the branch (for SIMD loops)."""
+    t = 1.0 - 0.5 * q
+    return -5.0 * a_d * t * t * t / (h * h)
+
+
+@njit(cache=True, inline="always")
+def wendland_w_unchecked(q, a_d):
+    """W(q) as ``wendland_w`` for 0 <= q <= 2, without the branch (for SIMD loops)."""
+    t = 1.0 - 0.5 * q
+    t2 = t * t
+    return a_d * t2 * t2 * (2.0 * q + 1.0)

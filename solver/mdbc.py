@@ -25,8 +25,8 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .cells import point_cell
-from .kernel import wendland_grad_factor, wendland_w
+from .cells import cell_of, count_in_box, neighbour_rows
+from .kernel import wendland_grad_factor_unchecked, wendland_w_unchecked
 
 # |det| of the h-scaled correction matrix below which the Shepard fallback is used
 # (DualSPHysics' mDBC determinant limit, 1e-3).
@@ -66,78 +66,117 @@ def solve4(a, b, out):
     return det
 
 
-@njit(cache=True, parallel=True, fastmath=True)
-def mdbc_density(nb, bx, by, bz, gox, goy, goz, bmode, brho, fx, fy, fz, frho, fstart,
-                 ox, oy, oz, inv_size, nx, ny, nz, h, a_d, mass, rho0, det_min, work):
-    """Overwrite the density of every mDBC boundary particle (bmode == 1) from its ghost node.
-
-    work: scratch of shape (threads, 3, 4, 4) so that the loop allocates nothing.
-    """
-    nxy = nx * ny
-    support2 = 4.0 * h * h
-    inv_h = 1.0 / h
+@njit(cache=True, parallel=True)
+def _flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, rho0, flag):
+    """Flag the mDBC particles whose ghost node has fluid near it; the others (dry walls) get rho0."""
+    brho = bound.rho     # (writes inside prange through a tuple's attribute are lost in Numba 0.68;
+    #                     through an array taken from it before the loop they are kept)
     for i in prange(nb):
+        flag[i] = False
         if bmode[i] != 1:
             continue
-        gx = bx[i] + gox[i]
-        gy = by[i] + goy[i]
-        gz = bz[i] + goz[i]
-        c = point_cell(gx, gy, gz, ox, oy, oz, inv_size, nx, ny, nz)
-        near = 0
-        if c >= 0:
-            for dz in range(-1, 2):
-                for dy in range(-1, 2):
-                    base = c + dz * nxy + dy * nx
-                    near += fstart[base + 2] - fstart[base - 1]
-        if near == 0:            # ghost outside the grid or no fluid near it: a dry wall
-            brho[i] = rho0
-            continue
-        scratch = work[numba.get_thread_id()]
-        a = scratch[0]
-        rhs = scratch[1, 0]
-        sol = scratch[2, 0]
-        a[:, :] = 0.0
-        rhs[:] = 0.0
-        for dz in range(-1, 2):
-            for dy in range(-1, 2):
-                base = c + dz * nxy + dy * nx
-                for j in range(fstart[base - 1], fstart[base + 2]):
-                    rx = fx[j] - gx              # x_f - x_g
-                    ry = fy[j] - gy
-                    rz = fz[j] - gz
-                    r2 = rx * rx + ry * ry + rz * rz
-                    if r2 >= support2:
-                        continue
-                    q = math.sqrt(r2) * inv_h
-                    vol = mass / frho[j]
-                    fg = -wendland_grad_factor(q, a_d, h) * h * vol   # grad_g W = F (x_g - x_f), scaled by h
-                    k0 = wendland_w(q, a_d) * vol
-                    _accumulate_row(a, rhs, 0, k0, rx * inv_h, ry * inv_h, rz * inv_h, frho[j])
-                    _accumulate_row(a, rhs, 1, fg * rx, rx * inv_h, ry * inv_h, rz * inv_h, frho[j])
-                    _accumulate_row(a, rhs, 2, fg * ry, rx * inv_h, ry * inv_h, rz * inv_h, frho[j])
-                    _accumulate_row(a, rhs, 3, fg * rz, rx * inv_h, ry * inv_h, rz * inv_h, frho[j])
-        shepard_w = a[0, 0]
-        if shepard_w <= 0.0:
-            brho[i] = rho0
-            continue
-        shepard = rhs[0] / shepard_w
-        det = solve4(a, rhs, sol)
-        if abs(det) >= det_min:
-            # rho_b = rho_g + (x_b - x_g) . grad rho, with sol[1:] = h grad rho
-            rho_b = sol[0] - (gox[i] * sol[1] + goy[i] * sol[2] + goz[i] * sol[3]) * inv_h
+        c = cell_of(bound.x[i] + gox[i], bound.y[i] + goy[i], bound.z[i] + goz[i], g)
+        if c >= 0 and count_in_box(c, fstart, g) > 0:
+            flag[i] = True
         else:
-            rho_b = shepard
-        brho[i] = max(rho_b, rho0)
+            brho[i] = rho0
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, rho0, det_min, work, rows_work):
+    brho = bound.rho
+    for w in prange(wet.shape[0]):
+        i = wet[w]
+        gx = bound.x[i] + gox[i]
+        gy = bound.y[i] + goy[i]
+        gz = bound.z[i] + goz[i]
+        rows = rows_work[numba.get_thread_id()]
+        n = neighbour_rows(gx, gy, gz, g, rows)
+        sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        for r in range(n):
+            sums = _ghost_sums(gx, gy, gz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, sums)
+        brho[i] = _extrapolate(sums, work[numba.get_thread_id()], gox[i], goy[i], goz[i], 1.0 / k.h, rho0, det_min)
+
+
+def mdbc_density(nb, bound, gox, goy, goz, bmode, fluid, fstart, g, k, rho0, det_min, work, rows_work, flag):
+    """Overwrite the density bound.rho of every mDBC boundary particle (bmode == 1) from its ghost node.
+
+    gox, goy, goz: ghost node minus particle position [m].  work: scratch of shape (threads, 3, 4, 4),
+    rows_work the stencil scratch and flag a bool scratch of nb, so that nothing is allocated but
+    the list of wet ghost nodes, over which the threads share the work evenly.
+    """
+    _flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, rho0, flag)
+    wet = np.flatnonzero(flag[:nb])
+    _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, rho0, det_min, work, rows_work)
 
 
 @njit(cache=True, inline="always")
-def _accumulate_row(a, rhs, row, kv, x1, x2, x3, rho):
-    """Row `row` of the correction system: kv [1, x1, x2, x3] and kv rho."""
-    a[row, 0] += kv
-    a[row, 1] += kv * x1
-    a[row, 2] += kv * x2
-    a[row, 3] += kv * x3
-    rhs[row] += kv * rho
+def _ghost_sums(gx, gy, gz, fluid, lo, hi, k, s):
+    """The 17 distinct sums of the 4x4 system of the ghost node (gx, gy, gz) with fluid[lo:hi] added.
+
+    With x = (x_f - x_g)/h, V the volume, W the kernel and G = -F h V (grad_g W = G x / h ... scaled):
+      row 0:      sum V W [1, x1, x2, x3],       rhs sum V W rho
+      rows 1-3:   sum G x_k [1, x1, x2, x3],    rhs sum G x_k rho     (the 3x3 block is symmetric)
+    Branch-free (candidates outside 2h add zero), so the loop runs in SIMD lanes.
+    """
+    h = k.h
+    support2 = 4.0 * h * h
+    inv_h = 1.0 / h
+    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s
+    for j in range(lo, hi):
+        rx = fluid.x[j] - gx              # x_f - x_g
+        ry = fluid.y[j] - gy
+        rz = fluid.z[j] - gz
+        r2 = rx * rx + ry * ry + rz * rz
+        inside = 1.0 if r2 < support2 else 0.0
+        q = min(math.sqrt(r2) * inv_h, 2.0)
+        rho = fluid.rho[j]
+        vol = inside * k.mass * fluid.inv_rho[j]
+        kw = wendland_w_unchecked(q, k.a_d) * vol
+        kg = -wendland_grad_factor_unchecked(q, k.a_d, h) * h * vol    # grad_g W = F (x_g - x_f), scaled by h
+        x1, x2, x3 = rx * inv_h, ry * inv_h, rz * inv_h
+        w0 += kw
+        w1 += kw * x1
+        w2 += kw * x2
+        w3 += kw * x3
+        wr += kw * rho
+        g1 += kg * rx
+        g2 += kg * ry
+        g3 += kg * rz
+        g11 += kg * rx * x1
+        g12 += kg * rx * x2
+        g13 += kg * rx * x3
+        g22 += kg * ry * x2
+        g23 += kg * ry * x3
+        g33 += kg * rz * x3
+        gr1 += kg * rx * rho
+        gr2 += kg * ry * rho
+        gr3 += kg * rz * rho
+    return (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3)
+
+
+@njit(cache=True, inline="always")
+def _extrapolate(s, scratch, ox, oy, oz, inv_h, rho0, det_min):
+    """rho_b from the ghost node's sums: the corrected value and gradient, or Shepard if ill-conditioned."""
+    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s
+    if w0 <= 0.0:
+        return rho0
+    a = scratch[0]
+    rhs = scratch[1, 0]
+    sol = scratch[2, 0]
+    a[0, 0], a[0, 1], a[0, 2], a[0, 3] = w0, w1, w2, w3
+    a[1, 0], a[1, 1], a[1, 2], a[1, 3] = g1, g11, g12, g13
+    a[2, 0], a[2, 1], a[2, 2], a[2, 3] = g2, g12, g22, g23
+    a[3, 0], a[3, 1], a[3, 2], a[3, 3] = g3, g13, g23, g33
+    rhs[0], rhs[1], rhs[2], rhs[3] = wr, gr1, gr2, gr3
+    shepard = wr / w0
+    det = solve4(a, rhs, sol)
+    if abs(det) >= det_min:
+        # rho_b = rho_g + (x_b - x_g) . grad rho, with sol[1:] = h grad rho and (ox, oy, oz) = x_g - x_b
+        rho_b = sol[0] - (ox * sol[1] + oy * sol[2] + oz * sol[3]) * inv_h
+    else:
+        rho_b = shepard
+    return max(rho_b, rho0)
 
 
 def mdbc_work() -> np.ndarray:

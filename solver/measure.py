@@ -16,49 +16,47 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
 
-from .cells import point_cell
+from .cells import neighbour_rows
 from .kernel import wendland_grad_factor, wendland_w
-from .pairs import artificial_viscosity
+from .pairs import artificial_viscosity, momentum_factor
 
 
 @njit(cache=True, parallel=True)
-def kernel_sums(px, py, pz, fx, fy, fz, frho, fp, fstart, ox, oy, oz, inv_size, nx, ny, nz,
-                h, a_d, mass, out_mass, out_vol, out_pv):
+def kernel_sums(px, py, pz, fluid, fstart, g, k, rows_work, out_mass, out_vol, out_pv):
     """At each point: sum m_b W [kg/m^3], sum V_b W [-] and sum p_b V_b W [Pa] over fluid particles."""
-    nxy = nx * ny
+    h = k.h
     support2 = 4.0 * h * h
-    for k in prange(px.shape[0]):
+    for q in prange(px.shape[0]):
         sm = 0.0
         sv = 0.0
         spv = 0.0
-        c = point_cell(px[k], py[k], pz[k], ox, oy, oz, inv_size, nx, ny, nz)
-        if c >= 0:
-            for dz in range(-1, 2):
-                for dy in range(-1, 2):
-                    base = c + dz * nxy + dy * nx
-                    for j in range(fstart[base - 1], fstart[base + 2]):
-                        rx = px[k] - fx[j]
-                        ry = py[k] - fy[j]
-                        rz = pz[k] - fz[j]
-                        r2 = rx * rx + ry * ry + rz * rz
-                        if r2 < support2:
-                            w = wendland_w(math.sqrt(r2) / h, a_d)
-                            vol = mass / frho[j]
-                            sm += mass * w
-                            sv += vol * w
-                            spv += fp[j] * vol * w
-        out_mass[k] = sm
-        out_vol[k] = sv
-        out_pv[k] = spv
+        rows = rows_work[numba.get_thread_id()]
+        n = neighbour_rows(px[q], py[q], pz[q], g, rows)
+        for r in range(n):
+            for j in range(fstart[rows[r, 0]], fstart[rows[r, 1]]):
+                rx = px[q] - fluid.x[j]
+                ry = py[q] - fluid.y[j]
+                rz = pz[q] - fluid.z[j]
+                r2 = rx * rx + ry * ry + rz * rz
+                if r2 < support2:
+                    w = wendland_w(math.sqrt(r2) / h, k.a_d)
+                    vol = k.mass / fluid.rho[j]
+                    sm += k.mass * w
+                    sv += vol * w
+                    spv += fluid.p[j] * vol * w
+        out_mass[q] = sm
+        out_vol[q] = sv
+        out_pv[q] = spv
 
 
 @njit(cache=True, parallel=True)
-def boundary_forces(nb, bx, by, bz, bvx, bvy, bvz, brho, bp, bc, bbody, fx, fy, fz, fvx, fvy, fvz, frho, fp,
-                    fc, fstart, bcell, nx, nxy, h, a_d, mass, alpha_bound, eta2, out):
+def boundary_forces(nb, bound, bbody, fluid, fstart, g, k, rows_work, out):
     """Force of the fluid on every boundary particle that belongs to a body [N], rows x, y, z."""
+    h = k.h
     support2 = 4.0 * h * h
     for i in prange(nb):
         out[0, i] = 0.0
@@ -66,28 +64,29 @@ def boundary_forces(nb, bx, by, bz, bvx, bvy, bvz, brho, bp, bc, bbody, fx, fy, 
         out[2, i] = 0.0
         if bbody[i] < 0:
             continue
-        c = bcell[i]
+        rows = rows_work[numba.get_thread_id()]
+        n = neighbour_rows(bound.x[i], bound.y[i], bound.z[i], g, rows)
+        bx, by, bz = bound.x[i], bound.y[i], bound.z[i]
         sx = 0.0
         sy = 0.0
         sz = 0.0
-        for dz in range(-1, 2):
-            for dy in range(-1, 2):
-                base = c + dz * nxy + dy * nx
-                for j in range(fstart[base - 1], fstart[base + 2]):
-                    rx = fx[j] - bx[i]          # r_ab with a the fluid particle
-                    ry = fy[j] - by[i]
-                    rz = fz[j] - bz[i]
-                    r2 = rx * rx + ry * ry + rz * rz
-                    if r2 >= support2 or r2 < 1e-18:
-                        continue
-                    f = wendland_grad_factor(math.sqrt(r2) / h, a_d, h)
-                    vdotr = (fvx[j] - bvx[i]) * rx + (fvy[j] - bvy[i]) * ry + (fvz[j] - bvz[i]) * rz
-                    visc = artificial_viscosity(alpha_bound, h, vdotr, r2, eta2, 0.5 * (fc[j] + bc[i]),
-                                                0.5 * (frho[j] + brho[i]))
-                    k = mass * mass * ((fp[j] + bp[i]) / (frho[j] * brho[i]) + visc) * f
-                    sx += k * rx
-                    sy += k * ry
-                    sz += k * rz
+        for r in range(n):
+            for j in range(fstart[rows[r, 0]], fstart[rows[r, 1]]):
+                rx = fluid.x[j] - bx          # r_ab with a the fluid particle
+                ry = fluid.y[j] - by
+                rz = fluid.z[j] - bz
+                r2 = rx * rx + ry * ry + rz * rz
+                if r2 >= support2 or r2 < 1e-18:
+                    continue
+                f = wendland_grad_factor(math.sqrt(r2) / h, k.a_d, h)
+                vdotr = (fluid.vx[j] - bound.vx[i]) * rx + (fluid.vy[j] - bound.vy[i]) * ry + \
+                    (fluid.vz[j] - bound.vz[i]) * rz
+                visc = artificial_viscosity(k.alpha_bound, h, vdotr, r2, k.eta2, 0.5 * (fluid.c[j] + bound.c[i]),
+                                            0.5 * (fluid.rho[j] + bound.rho[i]))
+                kk = k.mass * momentum_factor(k.mass, fluid.p[j], bound.p[i], fluid.inv_rho[j], bound.inv_rho[i], visc, f)
+                sx += kk * rx
+                sy += kk * ry
+                sz += kk * rz
         out[0, i] = sx
         out[1, i] = sy
         out[2, i] = sz

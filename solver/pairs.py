@@ -29,7 +29,7 @@ def artificial_viscosity(alpha, h, vdotr, r2, eta2, c_bar, rho_bar):
 
 
 @njit(cache=True, inline="always")
-def density_diffusion(coef, rho_a, rho_b, m_b, dz, hydro_coef, f):
+def density_diffusion(coef, rho_a, rho_b, inv_rho_b, m_b, dz, hydro_coef, f):
     """Delta-SPH density diffusion term of particle a from neighbour b [kg/(m^3 s)].
 
     Molteni & Colagrossi 2009 (eq. 12) written as delta h c0 times the Brookshaw Laplacian of
@@ -42,4 +42,23 @@ def density_diffusion(coef, rho_a, rho_b, m_b, dz, hydro_coef, f):
     O((g z_ab / c0^2)^2) < 1e-6 relative for |z_ab| < 2h.  hydro_coef = 0 gives Molteni-Colagrossi.
     """
     drho = rho_a - rho_b + hydro_coef * dz
-    return coef * drho * f * m_b / rho_b
+    return coef * drho * f * m_b * inv_rho_b
+
+
+@njit(cache=True, inline="always")
+def momentum_factor(m_b, p_a, p_b, inv_rho_a, inv_rho_b, visc, f):
+    """K with m_b ((p_a + p_b)/(rho_a rho_b) + Pi_ab) grad_a W_ab = K r_ab [1/s^2 per m].
+
+    Takes 1/rho (computed once per particle with the pressure): the pair loops then divide once
+    per pair, not three times.
+
+    The pressure and viscous parts of the momentum equation (Monaghan 1992, eq. 3.3 and 4.1;
+    DESIGN.md section 3); the acceleration of a is -sum_b K r_ab.
+    """
+    return m_b * ((p_a + p_b) * inv_rho_a * inv_rho_b + visc) * f
+
+
+@njit(cache=True, inline="always")
+def approach_rate(vdotr, r2, eta2):
+    """|v_ab . r_ab| / (r_ab^2 + eta^2) [1/s], the viscous term of the time-step limit."""
+    return abs(vdotr) / (r2 + eta2)

@@ -10,15 +10,20 @@ import numba
 import numpy as np
 
 from . import cells, eos, guards, integrator, measure
+from .boundary import MDBC
 from .case import Derived, derive
 from .defaults import ETA2_FACTOR, PROBE_MIN_SHEPARD
 from .geometry import build_particles
-from .interaction import boundary_rates, count_pairs, fluid_rates
-from .boundary import MDBC
+from .interaction import active_boundary, boundary_rates, count_pairs, fluid_rates, row_work
 from .kernel import alpha_d
 from .mdbc import DET_MIN, mdbc_density, mdbc_work
 from .output import build_dataset, run_attributes
 from .sensors import place_sensors
+from .state import (AX, AY, AZ, BODY, BOUND_ROWS, C, DRHO, EOS_ROWS, FLUID_ROWS, GATE, GX, GY, GZ, MODE, RATE_ROWS,
+                    RHO, VISC_DT, VX, VZ, X, Y, Z, Z0, PairConstants, particles)
+
+# where the wall time of a step goes (bench reports the shares)
+PHASES = ("sort", "boundary_state", "fluid_loop", "boundary_loop", "integration", "sampling")
 
 
 class SimulationError(guards.PhysicsError):
@@ -35,6 +40,7 @@ class Simulation:
         self.progress_every = progress_every
         if case["threads"]:
             numba.set_num_threads(min(case["threads"], numba.config.NUMBA_NUM_THREADS))
+        self.threads = numba.get_num_threads()
         self._init_particles()
         self._init_constants()
         self.sensors = place_sensors(case, self.d.h)
@@ -52,6 +58,7 @@ class Simulation:
         self.samples: dict[str, list] = {}   # measurements so far (restored on resume)
         self.wall_before = 0.0        # wall time of earlier segments of a resumed run [s]
         self.restarts = 0             # times this run was resumed from a checkpoint
+        self.phase_seconds = dict.fromkeys(PHASES, 0.0)   # wall time per phase, this segment [s]
 
     # ---------------------------------------------------------------- set-up
     def _init_particles(self) -> None:
@@ -60,27 +67,32 @@ class Simulation:
         self.nf = len(parts.fluid_pos)
         self.nb = len(parts.bound_pos)
         self.n_fluid0 = self.nf
-        self.fs = np.zeros((integrator.FLUID_ROWS, self.nf))
-        self.fs[0:3] = parts.fluid_pos.T
-        self.fs[6] = parts.fluid_rho
-        self.bs = np.zeros((integrator.BOUND_ROWS, self.nb))
-        self.bs[0:3] = parts.bound_pos.T
-        self.bs[6] = parts.bound_rho
-        self.bs[8] = parts.bound_pos[:, 2]
-        self.bs[9:12] = parts.bound_ghost.T
-        self.bi = np.vstack([parts.bound_body, parts.bound_gate, parts.bound_mode]).astype(np.int64)
+        self.fs = np.zeros((FLUID_ROWS, self.nf))
+        self.fs[X:Z + 1] = parts.fluid_pos.T
+        self.fs[RHO] = parts.fluid_rho
+        self.bs = np.zeros((BOUND_ROWS, self.nb))
+        self.bs[X:Z + 1] = parts.bound_pos.T
+        self.bs[RHO] = parts.bound_rho
+        self.bs[Z0] = parts.bound_pos[:, 2]
+        self.bs[GX:GZ + 1] = parts.bound_ghost.T
+        self.bi = np.zeros((3, self.nb), np.int64)
+        self.bi[BODY], self.bi[GATE], self.bi[MODE] = parts.bound_body, parts.bound_gate, parts.bound_mode
         self.has_mdbc = bool(np.any(parts.bound_mode == MDBC))
+        self.bound_moves = bool(np.any(parts.bound_gate == 1))   # else the boundary is sorted once
+        self._bound_sorted = False
         self._mdbc_work = mdbc_work()
+        self._rows = row_work()
         self.grid = self._make_grid()
         self.fcells = cells.CellList(self.grid, self.nf)
         self.bcells = cells.CellList(self.grid, self.nb)
-        self._fscratch = np.empty_like(self.fs)
-        self._bscratch = np.empty_like(self.bs)
-        self._biscratch = np.empty_like(self.bi)
-        self.rates = np.zeros((5, self.nf))        # ax, ay, az, drho, visc_dt
+        self._fscratch = np.zeros_like(self.fs)
+        self._bscratch = np.zeros_like(self.bs)
+        self._biscratch = np.zeros_like(self.bi)
+        self._near = np.zeros(self.nb, np.bool_)
+        self.rates = np.zeros((RATE_ROWS, self.nf))   # rows state.AX .. state.VISC_DT
         self.brates = np.zeros(self.nb)
-        self.fpc = np.zeros((2, self.nf))          # pressure, sound speed
-        self.bpc = np.zeros((2, self.nb))
+        self.fpc = np.zeros((EOS_ROWS, self.nf))   # rows state.P, state.C, state.INV_RHO
+        self.bpc = np.zeros((EOS_ROWS, self.nb))
 
     def _make_grid(self) -> cells.Grid:
         """Cells of side 2h over every place a particle may legitimately be (gate fully lifted)."""
@@ -101,88 +113,120 @@ class Simulation:
         self.ddt_coef = 0.0 if c["diffusion"] == "none" else 2.0 * c["delta"] * d.h * d.c0
         self.hydro_coef = c["rho0"] * c["gravity"] / d.c0**2 if c["diffusion"] == "fourtakas" else 0.0
         self.alpha_bound = c["alpha"] * c["visco_bound_factor"]
+        self.pair_constants = PairConstants(d.h, self.a_d, d.mass, c["alpha"], self.alpha_bound, self.eta2,
+                                            self.ddt_coef, self.hydro_coef, c["gravity"])
+        self.grid_args = self.grid.args()
+
+    def _clock(self, phase: str, since: float) -> float:
+        """Add the time since `since` to a phase; returns now."""
+        now = time.perf_counter()
+        self.phase_seconds[phase] += now - since
+        return now
 
     # ---------------------------------------------------------------- one step
     def _sort(self) -> None:
-        """Reorder fluid and boundary by cell; fluid that left the domain or density range is dropped."""
+        """Reorder fluid (and a moving boundary) by cell; fluid that left the domain or density range is dropped."""
+        t0 = time.perf_counter()
         c = self.case
-        active = self.fcells.sort(self.fs, self._fscratch, self.nf, 6, (c["rho_min"], c["rho_max"]),
+        active = self.fcells.sort(self.fs, self._fscratch, self.nf, RHO, (c["rho_min"], c["rho_max"]),
                                   self.fid, self._fidscratch)
+        self.fs, self._fscratch = _swap_sorted(self.fs, self._fscratch, self.nf)
+        self.fid, self._fidscratch = _swap_sorted(self.fid, self._fidscratch, self.nf)
         if active < self.nf:
             guards.record_excluded(self, active)
         self.excluded += self.nf - active
         self.nf = active
         if self.nf == 0:
             raise SimulationError(f"every fluid particle has left the domain by t = {self.t:.6g} s")
-        self.bcells.sort(self.bs, self._bscratch, self.nb, 6, (0.0, math.inf), self.bi, self._biscratch)
+        if self.bound_moves or not self._bound_sorted:
+            self.bcells.sort(self.bs, self._bscratch, self.nb, RHO, (0.0, math.inf), self.bi, self._biscratch)
+            self.bs, self._bscratch = _swap_sorted(self.bs, self._bscratch, self.nb)
+            self.bi, self._biscratch = _swap_sorted(self.bi, self._biscratch, self.nb)
+            self._bound_sorted = True
+        self._clock("sort", t0)
 
-    def _boundary_state(self) -> None:
-        """mDBC densities from the ghost nodes, then pressure and sound speed of every particle."""
-        c, d, g = self.case, self.d, self.grid
-        fs, bs = self.fs, self.bs
-        if self.has_mdbc:
-            mdbc_density(self.nb, bs[0], bs[1], bs[2], bs[9], bs[10], bs[11], self.bi[2], bs[6],
-                         fs[0], fs[1], fs[2], fs[6], self.fcells.start, g.origin[0], g.origin[1], g.origin[2],
-                         1.0 / g.size, g.nx, g.ny, g.nz, d.h, self.a_d, d.mass, c["rho0"], DET_MIN,
-                         self._mdbc_work)
-        eos.pressure_and_sound_speed(fs[6], self.nf, c["rho0"], d.b, d.c0, self.fpc[0], self.fpc[1])
-        eos.pressure_and_sound_speed(bs[6], self.nb, c["rho0"], d.b, d.c0, self.bpc[0], self.bpc[1])
+    def _fluid(self):
+        return particles(self.fs, self.fpc)
 
-    def _rates(self) -> None:
-        """Boundary state, then the fluid and boundary pair loops at the current state."""
-        c, d, g = self.case, self.d, self.grid
-        fs, bs, nf, nb = self.fs, self.bs, self.nf, self.nb
-        self._boundary_state()
+    def _bound(self):
+        return particles(self.bs, self.bpc)
+
+    def _boundary_state(self, mdbc: bool = True) -> None:
+        """Pressure, sound speed and 1/rho of the fluid, mDBC densities from the ghost nodes, then the
+        same EOS rows for the boundary."""
+        t0 = time.perf_counter()
+        c, d = self.case, self.d
+        eos.pressure_and_sound_speed(self.fs[RHO], self.nf, c["rho0"], d.b, d.c0, *self.fpc)
+        if mdbc and self.has_mdbc:     # (after the fluid's EOS rows: it reads the fluid's 1/rho)
+            bs = self.bs
+            mdbc_density(self.nb, self._bound(), bs[GX], bs[GY], bs[GZ], self.bi[MODE], self._fluid(),
+                         self.fcells.start, self.grid_args, self.pair_constants, c["rho0"], DET_MIN,
+                         self._mdbc_work, self._rows, self._near)
+        eos.pressure_and_sound_speed(self.bs[RHO], self.nb, c["rho0"], d.b, d.c0, *self.bpc)
+        self._clock("boundary_state", t0)
+
+    def _rates(self, corrector: bool = False) -> None:
+        """Boundary state, then the fluid and boundary pair loops at the current state.
+
+        In the corrector the mDBC densities of the predictor are kept unless ``mdbc_corrector``.
+        """
+        self._boundary_state(mdbc=not corrector or self.case["mdbc_corrector"])
+        t0 = time.perf_counter()
+        fluid, bound, g, k = self._fluid(), self._bound(), self.grid_args, self.pair_constants
         r = self.rates
-        fluid_rates(nf, fs[0], fs[1], fs[2], fs[3], fs[4], fs[5], fs[6], self.fpc[0], self.fpc[1],
-                    self.fcells.sorted_cell, self.fcells.start,
-                    bs[0], bs[1], bs[2], bs[3], bs[4], bs[5], bs[6], self.bpc[0], self.bpc[1], self.bcells.start,
-                    g.nx, g.nx * g.ny, d.h, self.a_d, d.mass, c["alpha"], self.alpha_bound, self.eta2,
-                    self.ddt_coef, self.hydro_coef, c["gravity"], r[0], r[1], r[2], r[3], r[4])
-        boundary_rates(nb, bs[0], bs[1], bs[2], bs[3], bs[4], bs[5], self.bi[2], self.bcells.sorted_cell,
-                       fs[0], fs[1], fs[2], fs[3], fs[4], fs[5], self.fcells.start,
-                       g.nx, g.nx * g.ny, d.h, self.a_d, d.mass, self.brates)
+        fluid_rates(self.nf, fluid, bound, self.fcells.start, self.bcells.start, g, k, self._rows, r)
+        t0 = self._clock("fluid_loop", t0)
+        self.brates[:] = 0.0
+        near = active_boundary(self.nb, bound, self.bi[MODE], self.fcells.start, g, self._near)
+        boundary_rates(near, bound, fluid, self.fcells.start, g, k, self._rows, self.brates)
+        self._clock("boundary_loop", t0)
 
     def _time_step(self) -> float:
         nf = self.nf
         r = self.rates
-        c_max = float(np.max(self.fpc[1, :nf]))
-        dt = integrator.variable_dt(self.d.h, self.case["cfl"], r[0, :nf], r[1, :nf], r[2, :nf], r[4, :nf], c_max)
+        c_max = float(np.max(self.fpc[C, :nf]))
+        dt = integrator.variable_dt(self.d.h, self.case["cfl"], r[AX, :nf], r[AY, :nf], r[AZ, :nf], r[VISC_DT, :nf],
+                                   c_max)
         guards.check_time_step(self, dt)
         return dt
 
     def _move_gate(self, t: float) -> None:
         gate = self.case["gate"]
         if gate is not None:
-            integrator.move_gate(self.bs, self.bi[1], self.nb, t, gate["acceleration"], gate["lift"])
+            integrator.move_gate(self.bs, self.bi[GATE], self.nb, t, gate["acceleration"], gate["lift"])
 
     def step(self, dt_limit: float = math.inf) -> None:
         """One symplectic step; dt is cut to dt_limit so that samples land on output times."""
         rho0 = self.case["rho0"]
         self._sort()
         self._rates()
+        t0 = time.perf_counter()
         self.dt_cfl = self._time_step()
         dt = min(self.dt_cfl, dt_limit)
         r = self.rates
-        integrator.predict_fluid(self.nf, self.fs, r[0], r[1], r[2], r[3], dt)
+        integrator.predict_fluid(self.nf, self.fs, r[AX], r[AY], r[AZ], r[DRHO], dt)
         integrator.predict_boundary(self.nb, self.bs, self.brates, dt, rho0)
         self._move_gate(self.t + 0.5 * dt)
         guards.check_finite(self, "predictor")
+        self._clock("integration", t0)
         self._sort()
-        self._rates()
-        integrator.correct_fluid(self.nf, self.fs, r[0], r[1], r[2], r[3], dt)
+        self._rates(corrector=True)
+        t0 = time.perf_counter()
+        integrator.correct_fluid(self.nf, self.fs, r[AX], r[AY], r[AZ], r[DRHO], dt)
         integrator.correct_boundary(self.nb, self.bs, self.brates, dt, rho0)
         self.t += dt
         self._move_gate(self.t)
         self.dt = dt
         self.steps += 1
         guards.check_finite(self, "corrector")
+        self._clock("integration", t0)
 
     # ---------------------------------------------------------------- sampling
     def sample(self) -> dict[str, Any]:
         """Every measurement at the current state (DESIGN.md section 4)."""
         self._sort()
         self._boundary_state()
+        t0 = time.perf_counter()
         c, d = self.case, self.d
         s = self.sensors
         ng, nz = len(s.gauge_xy), len(s.gauge_z)
@@ -193,40 +237,33 @@ class Simulation:
         levels = measure.free_surface_levels(sm[: ng * nz].reshape(ng, nz), s.gauge_z,
                                              c["gauge_mass_limit"] * c["rho0"])
         pressure = measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], PROBE_MIN_SHEPARD)
-        v = self.fs[3:6, : self.nf]
+        v = self.fs[VX:VZ + 1, : self.nf]
+        self._clock("sampling", t0)
         return {"time": self.t, "water_level": levels, "pressure": pressure, "force": self._body_force(),
                 "dt": self.dt_cfl, "fluid_mass": self.nf * d.mass, "kinetic_energy": 0.5 * d.mass * float(np.sum(v * v)),
                 "excluded": self.excluded}
 
     def _kernel_sums(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        g, fs = self.grid, self.fs
         out = np.zeros((3, len(points)))
         pts = np.ascontiguousarray(points.T)
-        measure.kernel_sums(pts[0], pts[1], pts[2], fs[0], fs[1], fs[2], fs[6], self.fpc[0], self.fcells.start,
-                            g.origin[0], g.origin[1], g.origin[2], 1.0 / g.size, g.nx, g.ny, g.nz,
-                            self.d.h, self.a_d, self.d.mass, out[0], out[1], out[2])
+        measure.kernel_sums(pts[0], pts[1], pts[2], self._fluid(), self.fcells.start, self.grid_args,
+                            self.pair_constants, self._rows, out[0], out[1], out[2])
         return out[0], out[1], out[2]
 
     def _body_force(self) -> np.ndarray:
         if not self.case["bodies"]:
             return np.zeros(3)
-        g, fs, bs = self.grid, self.fs, self.bs
         out = np.zeros((3, self.nb))
-        measure.boundary_forces(self.nb, bs[0], bs[1], bs[2], bs[3], bs[4], bs[5], bs[6], self.bpc[0], self.bpc[1],
-                                self.bi[0], fs[0], fs[1], fs[2], fs[3], fs[4], fs[5], fs[6], self.fpc[0],
-                                self.fpc[1], self.fcells.start, self.bcells.sorted_cell, g.nx, g.nx * g.ny,
-                                self.d.h, self.a_d, self.d.mass, self.alpha_bound, self.eta2, out)
-        return out[:, self.bi[0, : self.nb] >= 0].sum(axis=1)
+        measure.boundary_forces(self.nb, self._bound(), self.bi[BODY], self._fluid(), self.fcells.start,
+                                self.grid_args, self.pair_constants, self._rows, out)
+        return out[:, self.bi[BODY, : self.nb] >= 0].sum(axis=1)
 
     def pairs_per_interaction(self) -> int:
         """Pairs within 2h that one evaluation of the rates visits (fluid-fluid, fluid-boundary, boundary-fluid)."""
         self._sort()
-        g, fs, bs = self.grid, self.fs, self.bs
-        nxy = g.nx * g.ny
-        ff = count_pairs(self.nf, fs[0], fs[1], fs[2], self.fcells.sorted_cell, fs[0], fs[1], fs[2],
-                         self.fcells.start, g.nx, nxy, self.d.h)
-        bf = count_pairs(self.nb, bs[0], bs[1], bs[2], self.bcells.sorted_cell, fs[0], fs[1], fs[2],
-                         self.fcells.start, g.nx, nxy, self.d.h)
+        fs, bs, g, h = self.fs, self.bs, self.grid_args, self.d.h
+        ff = count_pairs(self.nf, fs[X], fs[Y], fs[Z], fs[X], fs[Y], fs[Z], self.fcells.start, g, h, self._rows)
+        bf = count_pairs(self.nb, bs[X], bs[Y], bs[Z], fs[X], fs[Y], fs[Z], self.fcells.start, g, h, self._rows)
         return int(ff + 2 * bf)
 
     # ---------------------------------------------------------------- the run
@@ -295,3 +332,10 @@ def _hms(seconds: float) -> str:
         return "--:--:--"
     s = int(seconds)
     return f"{s // 3600:d}:{s % 3600 // 60:02d}:{s % 60:02d}"
+
+
+def _swap_sorted(data: np.ndarray, sorted_: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(sorted, old): the sorted buffer becomes the state; columns past n (excluded before) carry over."""
+    if n < data.shape[-1]:
+        sorted_[..., n:] = data[..., n:]
+    return sorted_, data

@@ -1,0 +1,70 @@
+"""Named views of the particle state, and the argument bundles the compiled loops take.
+
+The state lives in two 2-D float arrays (one row per quantity, one column per particle), so a
+cell sort reorders every quantity with one gather and a checkpoint saves one array per set.  The
+row numbers are named here, and nowhere else:
+
+  fluid     x y z vx vy vz rho, then the same seven at t^n (the symplectic predictor's start)
+  boundary  x y z vx vy vz rho, rho at t^n, z at t = 0 (gate motion), ghost-node offset gx gy gz
+            (mDBC); int rows: body index, gate flag, treatment (DBC/mDBC)
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+X, Y, Z, VX, VY, VZ, RHO = range(7)
+SAVED = 7                      # fluid: row of x at t^n; row SAVED + k holds row k at t^n
+FLUID_ROWS = 14
+RHO_N, Z0, GX, GY, GZ = 7, 8, 9, 10, 11       # boundary rows after the first seven
+BOUND_ROWS = 12
+BODY, GATE, MODE = 0, 1, 2                    # boundary int rows
+
+
+class Particles(NamedTuple):
+    """One particle set as the pair loops read it: positions [m], velocities [m/s], density
+    [kg/m^3], pressure [Pa], sound speed [m/s] and 1/density [m^3/kg], each a 1-D array in cell
+    order."""
+
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    vz: np.ndarray
+    rho: np.ndarray
+    p: np.ndarray
+    c: np.ndarray
+    inv_rho: np.ndarray
+
+
+# rows of the per-particle EOS array (filled once per evaluation by eos.pressure_and_sound_speed)
+P, C, INV_RHO = range(3)
+EOS_ROWS = 3
+
+
+def particles(state: np.ndarray, eos_rows: np.ndarray) -> Particles:
+    """The pair-loop view of a state array and its EOS rows (pressure, sound speed, 1/rho)."""
+    return Particles(state[X], state[Y], state[Z], state[VX], state[VY], state[VZ], state[RHO],
+                     eos_rows[P], eos_rows[C], eos_rows[INV_RHO])
+
+
+class PairConstants(NamedTuple):
+    """Constants of the pair physics (DESIGN.md section 3), SI units."""
+
+    h: float              # smoothing length [m]
+    a_d: float            # kernel normalisation [1/m^3]
+    mass: float           # particle mass [kg]
+    alpha: float          # artificial viscosity, fluid-fluid [-]
+    alpha_bound: float    # artificial viscosity, fluid-boundary [-]
+    eta2: float           # 0.01 h^2 regularisation [m^2]
+    ddt_coef: float       # 2 delta h c0, density diffusion [m^2/s]
+    hydro_coef: float     # rho0 g / c0^2, Fourtakas hydrostatic part [kg/m^4]
+    gravity: float        # [m/s^2], acting in -z
+
+
+# rows of the fluid rates array: acceleration [m/s^2], density rate [kg/(m^3 s)], and the largest
+# |v_ab . r_ab| / (r_ab^2 + eta^2) [1/s] for the time step
+AX, AY, AZ, DRHO, VISC_DT = range(5)
+RATE_ROWS = 5
