@@ -39,13 +39,15 @@ def build_parser() -> argparse.ArgumentParser:
                      help="start over even if OUT.ckpt/ holds a checkpoint of this case (default: resume from "
                           "the newest valid one)")
 
-    bench = sub.add_parser("bench", help="time a fixed number of steps per bench case (not a test)")
+    bench = sub.add_parser("bench", help="time the solver on fixed bench cases: still water, a mid-flow state, real-flow windows (not a test)")
     bench.add_argument("--case", action="append", default=None, help="bench case name (repeatable)")
     bench.add_argument("--steps", type=int, default=None, help="timed steps per case")
     bench.add_argument("--json", action="store_true", help="print one JSON list instead of a table")
     bench.add_argument("--threads", type=int, default=None, help="numba threads (default: all cores)")
     bench.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="override a key of every bench case, e.g. bc=mdbc (for cost ratios)")
+    bench.add_argument("--cache", type=Path, default=None,
+                       help="folder for the bench's cached mid-flow states (default: $XDG_CACHE_HOME/dambreak-sph/bench)")
     return parser
 
 
@@ -151,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "run":
             return cmd_run(args)
         from .bench import run_bench
-        return run_bench(args.case, args.steps, args.json, args.threads, args.overrides)
+        return run_bench(args.case, args.steps, args.json, args.threads, args.overrides, args.cache)
     except (CaseError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

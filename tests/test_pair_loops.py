@@ -1,0 +1,162 @@
+"""The compiled pair loops against brute-force NumPy evaluations of the same equations.
+
+The loops visit neighbours through a trimmed cell stencil and run branch-free (masked SIMD
+lanes); these tests check that this finds every pair within 2h and gives the sums of
+DESIGN.md section 3 (Monaghan 1992; Fourtakas et al. 2019; English et al. 2022), with the
+reference written directly from the formulas over all particle pairs.
+"""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from solver import cells
+from solver.case import load_case
+from solver.interaction import count_pairs, row_work
+from solver.simulation import Simulation
+from solver.state import AX, AY, AZ, DRHO, GX, GZ, MODE, RHO, VISC_DT, VX, VZ, X, Z
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "config" / "cases" / "hydrostatic.yaml"
+
+
+def test_stencil_finds_every_pair_within_2h():
+    rng = np.random.default_rng(1)
+    h = 0.02
+    pts = rng.uniform(0.0, 0.3, size=(1500, 3))
+    grid = cells.make_grid(np.zeros(3), np.full(3, 0.3), 2.0 * h)
+    data = np.vstack([pts.T, np.full(len(pts), 1000.0)])       # rows x, y, z, rho
+    cl = cells.CellList(grid, len(pts))
+    sorted_ = np.empty_like(data)
+    assert cl.sort(data, sorted_, len(pts), 3, (0.0, np.inf)) == len(pts)
+    x, y, z = sorted_[0], sorted_[1], sorted_[2]
+    found = count_pairs(len(pts), x, y, z, x, y, z, cl.start, grid.args(), h, row_work())
+    d2 = ((pts[:, None, :] - pts[None, :, :]) ** 2).sum(-1)
+    expected = int(np.count_nonzero((d2 < 4 * h * h) & (d2 > 0)))
+    assert found == expected
+
+
+def _perturbed(overrides):
+    """The hydrostatic box with fluid positions, velocities and densities stirred (every term active)."""
+    sim = Simulation(load_case(CASE, overrides + ["threads=1"]))
+    rng = np.random.default_rng(7)
+    dp = sim.case["dp"]
+    n = sim.nf
+    sim.fs[X:Z + 1, :n] += rng.uniform(-0.25, 0.25, size=(3, n)) * dp
+    sim.fs[VX:VZ + 1, :n] = rng.normal(0.0, 0.3, size=(3, n))
+    sim.fs[RHO, :n] = rng.uniform(995.0, 1010.0, n)
+    sim.bs[RHO] = rng.uniform(1000.0, 1008.0, sim.nb)
+    sim._sort()
+    sim._rates()
+    return sim
+
+
+def _tait(rho, sim):
+    r = rho / sim.case["rho0"]
+    return sim.d.b * (r**7 - 1.0), sim.d.c0 * r**3
+
+
+def _reference_rates(sim):
+    """ax, ay, az, drho, visc_dt of every fluid particle from all pairs (NumPy, no cells)."""
+    c, d = sim.case, sim.d
+    h, m, a_d = d.h, d.mass, sim.a_d
+    eta2 = 0.01 * h * h
+    f_pos, f_vel, f_rho = sim.fs[X:Z + 1, :sim.nf].T, sim.fs[VX:VZ + 1, :sim.nf].T, sim.fs[RHO, :sim.nf]
+    b_pos, b_vel, b_rho = sim.bs[X:Z + 1, :sim.nb].T, sim.bs[VX:VZ + 1, :sim.nb].T, sim.bs[RHO, :sim.nb]
+    f_p, f_c = _tait(f_rho, sim)
+    b_p, b_c = _tait(b_rho, sim)
+    out = np.zeros((5, sim.nf))
+    hydro = c["rho0"] * c["gravity"] / d.c0**2
+    ddt = 2.0 * c["delta"] * h * d.c0
+    for pos, vel, rho, p, cs, alpha, fluid in ((f_pos, f_vel, f_rho, f_p, f_c, c["alpha"], True),
+                                               (b_pos, b_vel, b_rho, b_p, b_c, c["alpha"] * c["visco_bound_factor"], False)):
+        r = f_pos[:, None, :] - pos[None, :, :]
+        v = f_vel[:, None, :] - vel[None, :, :]
+        r2 = (r**2).sum(-1)
+        near = (r2 < 4 * h * h) & (r2 > 1e-18)
+        q = np.sqrt(r2) / h
+        F = np.where(near, -5.0 * a_d * np.clip(1 - q / 2, 0, None) ** 3 / h**2, 0.0)
+        vr = (v * r).sum(-1)
+        rho_i, rho_j = f_rho[:, None], rho[None, :]
+        mu = h * vr / (r2 + eta2)
+        visc = np.where(vr < 0, -alpha * 0.5 * (f_c[:, None] + cs[None, :]) * mu / (0.5 * (rho_i + rho_j)), 0.0)
+        k = m * ((f_p[:, None] + p[None, :]) / (rho_i * rho_j) + visc) * F
+        out[:3] -= np.einsum("ij,ijk->ki", k, r)
+        out[3] += (m * vr * F).sum(1)
+        if fluid:
+            out[3] += (ddt * (rho_i - rho_j + hydro * r[..., 2]) * F * m / rho_j).sum(1)
+        out[4] = np.maximum(out[4], np.where(near, np.abs(vr) / (r2 + eta2), 0.0).max(1))
+    out[2] -= c["gravity"]
+    return out
+
+
+def test_fluid_rates_match_the_equations_summed_over_all_pairs():
+    sim = _perturbed(["alpha=0.05", "visco_bound_factor=0.5"])
+    ref = _reference_rates(sim)
+    got = sim.rates[:, :sim.nf]
+    for row, name in ((AX, "ax"), (AY, "ay"), (AZ, "az"), (DRHO, "drho"), (VISC_DT, "visc_dt")):
+        scale = np.abs(ref[row]).max()
+        assert np.abs(got[row] - ref[row]).max() <= 1e-10 * scale, name
+
+
+def test_dbc_boundary_density_rate_matches_the_continuity_sum():
+    sim = _perturbed([])
+    h, m = sim.d.h, sim.d.mass
+    b_pos, b_vel = sim.bs[X:Z + 1, :sim.nb].T, sim.bs[VX:VZ + 1, :sim.nb].T
+    f_pos, f_vel = sim.fs[X:Z + 1, :sim.nf].T, sim.fs[VX:VZ + 1, :sim.nf].T
+    r = b_pos[:, None, :] - f_pos[None, :, :]
+    r2 = (r**2).sum(-1)
+    q = np.sqrt(r2) / h
+    F = np.where(r2 < 4 * h * h, -5.0 * sim.a_d * np.clip(1 - q / 2, 0, None) ** 3 / h**2, 0.0)
+    ref = (m * ((b_vel[:, None, :] - f_vel[None, :, :]) * r).sum(-1) * F).sum(1)
+    assert np.count_nonzero(ref) > 100          # the walls and floor under the water
+    assert np.abs(sim.brates[:sim.nb] - ref).max() <= 1e-10 * np.abs(ref).max()
+
+
+def test_mdbc_density_matches_the_corrected_ghost_interpolation():
+    sim = _perturbed(["bc=mdbc"])
+    h, m, a_d, rho0 = sim.d.h, sim.d.mass, sim.a_d, sim.case["rho0"]
+    f_pos, f_rho = sim.fs[X:Z + 1, :sim.nf].T, sim.fs[RHO, :sim.nf]
+    checked = 0
+    for i in np.flatnonzero(sim.bi[MODE, :sim.nb] == 1)[::7]:
+        ghost = sim.bs[X:Z + 1, i] + sim.bs[GX:GZ + 1, i]
+        r = f_pos - ghost                       # x_f - x_g
+        r2 = (r**2).sum(1)
+        near = r2 < 4 * h * h
+        if not near.any():
+            assert sim.bs[RHO, i] == rho0
+            continue
+        q = np.sqrt(r2[near]) / h
+        vol = m / f_rho[near]
+        w = a_d * (1 - q / 2) ** 4 * (2 * q + 1) * vol
+        g = 5.0 * a_d * (1 - q / 2) ** 3 / h * vol            # -F h V
+        x = r[near] / h
+        a = np.zeros((4, 4))
+        a[0] = [w.sum(), *(w[:, None] * x).sum(0)]
+        for k in range(3):
+            a[k + 1] = [(g * r[near, k]).sum(), *((g * r[near, k])[:, None] * x).sum(0)]
+        b = np.array([(w * f_rho[near]).sum(), *[(g * r[near, k] * f_rho[near]).sum() for k in range(3)]])
+        if abs(np.linalg.det(a)) >= 1e-3:
+            sol = np.linalg.solve(a, b)
+            expected = sol[0] - sim.bs[GX:GZ + 1, i] @ sol[1:] / h
+        else:
+            expected = b[0] / a[0, 0]
+        assert sim.bs[RHO, i] == pytest.approx(max(expected, rho0), rel=1e-10)
+        checked += 1
+    assert checked > 50
+
+
+def test_bench_json_keeps_its_keys_and_accounts_for_the_time():
+    out = subprocess.run([sys.executable, "-m", "solver", "bench", "--case", "hydrostatic", "--steps", "5",
+                          "--threads", "1", "--json"], cwd=ROOT, capture_output=True, text=True, check=True)
+    (result,) = json.loads(out.stdout)
+    for key in ("case", "overrides", "particles", "fluid", "boundary", "steps", "wall_s", "steps_per_s",
+                "particle_steps_per_s", "pairs_per_s"):
+        assert key in result
+    assert result["steps"] == 5 and result["particles"] == result["fluid"] + result["boundary"]
+    assert result["fluid_steps_per_s"] == pytest.approx(result["steps_per_s"] * result["fluid"])
+    shares = sum(result["phase_share"].values())
+    assert 0.7 < shares <= 1.0 + 1e-9       # the phases cover the step, and never more than the wall time
