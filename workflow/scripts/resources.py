@@ -13,9 +13,11 @@ import math
 def estimate(point, est: dict, threads: int = 1, attempt: int = 1) -> dict:
     """Rough cost model for scheduling: {'particles', 'steps', 'runtime_min', 'mem_mb'}.
 
-    particles ~ ref_particles * (ref_dp / dp)^3; steps ~ t_end / dt with dt ~ ref_dt * (dp / ref_dp)
-    * (kappa / ref_kappa); neighbour work ~ kappa^3. Runtime and memory grow with `attempt` so that
-    a retried job (after a cluster timeout) asks for more.
+    particles: the fluid ~ (ref_dp / dp)^3 and, when ``ref_boundary_particles`` is given, the
+    boundary ~ (ref_dp / dp)^2 (kappa / ref_kappa) (walls are surfaces; their layers fill the
+    kernel support); without it all of ref_particles scales as (ref_dp / dp)^3. steps ~ t_end / dt
+    with dt ~ ref_dt * (dp / ref_dp) * (kappa / ref_kappa); neighbour work ~ kappa^3. Runtime and
+    memory grow with `attempt` so that a retried job (after a cluster timeout) asks for more.
     """
     p = point.params
     dp = float(p.get("dp") or est["ref_dp"])
@@ -23,7 +25,9 @@ def estimate(point, est: dict, threads: int = 1, attempt: int = 1) -> dict:
     t_end = float(p.get("t_end") or est.get("ref_t_end", 1.0))
     ref_dp = float(est["ref_dp"])
     ref_kappa = float(est.get("ref_kappa", 1.0))
-    particles = float(est["ref_particles"]) * (ref_dp / dp) ** 3
+    scale = ref_dp / dp
+    boundary = float(est.get("ref_boundary_particles", 0.0))
+    particles = (float(est["ref_particles"]) - boundary) * scale**3 + boundary * scale**2 * (kappa / ref_kappa)
     dt = float(est["ref_dt"]) * (dp / ref_dp) * (kappa / ref_kappa)
     steps = t_end / dt
     work = particles * steps * (kappa / ref_kappa) ** 3
