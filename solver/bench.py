@@ -101,8 +101,16 @@ def _state_at(name: str, spec: BenchCase, case: dict, cache: Path) -> Simulation
     return sim
 
 
+def _count_pairs(sim: Simulation) -> int:
+    """Pairs of one evaluation at the current state, leaving the phase clocks as they were."""
+    clocks = dict(sim.phase_seconds)
+    pairs = sim.pairs_per_interaction()
+    sim.phase_seconds.update(clocks)
+    return pairs
+
+
 def _timed_steps(sim: Simulation, steps: int) -> tuple[float, int]:
-    pairs = sim.pairs_per_interaction() * 2 * steps
+    pairs = _count_pairs(sim) * 2 * steps
     start = time.perf_counter()
     for _ in range(steps):
         sim.step()
@@ -111,13 +119,13 @@ def _timed_steps(sim: Simulation, steps: int) -> tuple[float, int]:
 
 def _timed_window(sim: Simulation) -> tuple[float, int]:
     """Run to t_end as a user would; returns (wall less the pair counting, pairs)."""
-    counted = {"pairs": 0, "at_step": 0, "per_eval": sim.pairs_per_interaction(), "seconds": 0.0}
+    counted = {"pairs": 0, "at_step": 0, "per_eval": _count_pairs(sim), "seconds": 0.0}
 
     def count(s: Simulation) -> None:
         t0 = time.perf_counter()
         counted["pairs"] += counted["per_eval"] * 2 * (s.steps - counted["at_step"])
         counted["at_step"] = s.steps
-        counted["per_eval"] = s.pairs_per_interaction()
+        counted["per_eval"] = _count_pairs(s)
         counted["seconds"] += time.perf_counter() - t0
 
     start = time.perf_counter()
