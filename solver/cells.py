@@ -38,8 +38,7 @@ class GridArgs(NamedTuple):
     nx: int            # cells per axis, padding included
     ny: int
     nz: int
-    pad: int           # padding cells per side (= CELL_DIVISIONS)
-    reach: float       # support radius 2h in cell units (= CELL_DIVISIONS)
+    pad: int           # padding cells per side = cells per support radius 2h
 
 
 @dataclass(frozen=True)
@@ -64,7 +63,7 @@ class Grid:
 
     def args(self) -> GridArgs:
         return GridArgs(self.origin[0], self.origin[1], self.origin[2], 1.0 / self.size,
-                        self.nx, self.ny, self.nz, self.pad, float(self.pad))
+                        self.nx, self.ny, self.nz, self.pad)
 
 
 def make_grid(lower: np.ndarray, upper: np.ndarray, support: float, divisions: int = CELL_DIVISIONS) -> Grid:
@@ -106,7 +105,7 @@ def neighbour_rows(x, y, z, g, rows):
     fy = (y - g.oy) * g.inv_size + g.pad
     fz = (z - g.oz) * g.inv_size + g.pad
     cx, cy, cz = int(fx), int(fy), int(fz)
-    reach2 = g.reach * g.reach
+    reach2 = float(g.pad * g.pad)        # (2h in cell units)^2
     n = 0
     for kz in range(cz - g.pad, cz + g.pad + 1):
         gz = _gap(kz, fz)
@@ -136,15 +135,6 @@ def count_in_box(c, start, g):
         for ky in range(-g.pad, g.pad + 1):
             base = c + (kz * g.ny + ky) * g.nx
             total += start[base + g.pad + 1] - start[base - g.pad]
-    return total
-
-
-@njit(cache=True)
-def fluid_in_rows(rows, n, start):
-    """Number of particles (of the set whose cell starts are `start`) in the first n rows."""
-    total = 0
-    for k in range(n):
-        total += start[rows[k, 1]] - start[rows[k, 0]]
     return total
 
 
@@ -187,20 +177,12 @@ def gather_rows(src, order, n, dst):
             dst[k, i] = src[k, j]
 
 
-@njit(cache=True, parallel=True)
-def gather_cells(cell, order, n, dst):
-    """Sorted cell indices, dst[i] = cell[order[i]]."""
-    for i in prange(n):
-        dst[i] = cell[order[i]]
-
-
 class CellList:
     """Sorts one particle set (a 2-D float array of rows, plus int rows) by cell."""
 
     def __init__(self, grid: Grid, n: int):
         self.grid = grid
         self.cell = np.empty(n, np.int64)
-        self.sorted_cell = np.empty(n, np.int64)
         self.order = np.empty(n, np.int64)
         self.start = np.zeros(grid.ncells + 2, np.int64)
 
@@ -216,5 +198,4 @@ class CellList:
         gather_rows(data, self.order, n, scratch)
         if ints is not None:
             gather_rows(ints, self.order, n, int_scratch)
-        gather_cells(self.cell, self.order, n, self.sorted_cell)
         return int(self.start[self.grid.ncells])

@@ -20,38 +20,35 @@ def alpha_d(h: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def wendland_w(q, a_d):
-    """Kernel value W(q) = a_D (1 - q/2)^4 (2q + 1) for q < 2, else 0 [1/m^3]."""
-    if q >= 2.0:
-        return 0.0
+def wendland_w_unchecked(q, a_d):
+    """W(q) = a_D (1 - q/2)^4 (2q + 1) for 0 <= q <= 2, without a branch (for SIMD loops) [1/m^3]."""
     t = 1.0 - 0.5 * q
     t2 = t * t
     return a_d * t2 * t2 * (2.0 * q + 1.0)
-
-
-@njit(cache=True, inline="always")
-def wendland_grad_factor(q, a_d, h):
-    """F(q) such that grad_a W_ab = F * (r_a - r_b) [1/m^5].
-
-    dW/dr = -5 a_D q (1 - q/2)^3 / h, so grad W = dW/dr * r_ab / r = -5 a_D (1 - q/2)^3 / h^2 * r_ab
-    (DESIGN.md section 3).
-    """
-    if q >= 2.0:
-        return 0.0
-    t = 1.0 - 0.5 * q
-    return -5.0 * a_d * t * t * t / (h * h)
 
 
 @njit(cache=True, inline="always")
 def wendland_grad_factor_unchecked(q, a_d, h):
-    """F(q) as ``wendland_grad_factor`` for 0 <= q <= 2, without the branch (for SIMD loops)."""
+    """F(q) such that grad_a W_ab = F * (r_a - r_b), for 0 <= q <= 2, without a branch [1/m^5].
+
+    dW/dr = -5 a_D q (1 - q/2)^3 / h, so grad W = dW/dr * r_ab / r = -5 a_D (1 - q/2)^3 / h^2 * r_ab
+    (DESIGN.md section 3).
+    """
     t = 1.0 - 0.5 * q
     return -5.0 * a_d * t * t * t / (h * h)
 
 
 @njit(cache=True, inline="always")
-def wendland_w_unchecked(q, a_d):
-    """W(q) as ``wendland_w`` for 0 <= q <= 2, without the branch (for SIMD loops)."""
-    t = 1.0 - 0.5 * q
-    t2 = t * t
-    return a_d * t2 * t2 * (2.0 * q + 1.0)
+def wendland_w(q, a_d):
+    """Kernel value W(q) for q < 2, else 0 [1/m^3]."""
+    if q >= 2.0:
+        return 0.0
+    return wendland_w_unchecked(q, a_d)
+
+
+@njit(cache=True, inline="always")
+def wendland_grad_factor(q, a_d, h):
+    """Gradient factor F(q) for q < 2, else 0 [1/m^5]."""
+    if q >= 2.0:
+        return 0.0
+    return wendland_grad_factor_unchecked(q, a_d, h)
