@@ -2,8 +2,9 @@
 
 Pure Python (no Snakemake import), so that it can be unit-tested and reused by scripts.
 The Snakefile calls :func:`resolve` once with the validated config; everything the rules need
-(run labels, ``--set`` arguments) comes from the returned :class:`Sweep`; the cost model of a
-point is in ``resources.py``.
+(run labels, ``--set`` arguments) comes from the returned :class:`Sweep`. Beside it: the preset
+overlay in ``presets.py``, the formatting of values and dotted keys in ``sweep_values.py``, the
+cost model of a point in ``resources.py``.
 
 Conventions
 -----------
@@ -18,160 +19,24 @@ Conventions
 
 from __future__ import annotations
 
-import copy
 import itertools
 import math
 import os
 import re
 import shlex
 from dataclasses import dataclass, field
-from typing import Any
 
 import yaml
 
-#: keys a preset replaces wholesale (the grid of a preset is its own); every other
-#: mapping-valued key of a preset is merged recursively into the top-level one.
-REPLACED_BY_PRESET = ("axes", "exclude")
-
-#: the workflow's own resolution parameter (dp = s / n_p); not a case key
-RESOLUTION_AXIS = "n_p"
+# the formatting of values and the preset overlay live in their own modules; their names stay
+# importable from here (tests, common.smk and combine.py use sweep.<name>)
+from presets import apply_preset  # noqa: E402,F401
+from sweep_values import (RESOLUTION_AXIS, SweepConfigError, dp_from_n_p, flatten,  # noqa: E402,F401
+                          format_cli, format_label, lookup)
+from sweep_values import value_kind as _kind  # noqa: E402
 
 _LABEL_OK = re.compile(r"^[A-Za-z0-9_.+\-]+$")
 _KEY_OK = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
-
-
-class SweepConfigError(ValueError):
-    """A problem with config/sweep.yaml (or an overlay); the message names the key."""
-
-
-# ----------------------------------------------------------------------------- formatting
-
-
-def format_label(value: Any) -> str:
-    """Stable, short text for a value in a path segment.
-
-    Floats use Python's shortest round-trip repr (``1.2`` stays ``"1.2"``, never
-    ``"1.2000000001"``); integral floats drop the ``.0`` so ``2`` and ``2.0`` give the same
-    path. Booleans are ``true``/``false``.
-    """
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            raise SweepConfigError(f"non-finite value {value!r} cannot be a sweep value")
-        if value.is_integer() and abs(value) < 1e15:
-            return str(int(value))
-        return repr(value)
-    return str(value)
-
-
-def format_cli(value: Any, like: Any = None) -> str:
-    """Text for ``--set KEY=VALUE`` that the solver parses back (as a YAML scalar) exactly.
-
-    ``like`` is the case file's current value: an int given for a float key is written as a
-    float so that the solver's type check accepts it.
-    """
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        if isinstance(like, float):
-            return repr(float(value))
-        return str(value)
-    if isinstance(value, float):
-        return repr(value)
-    text = str(value)
-    # a string YAML would read as something else (e.g. "on", "1.0", "null") is quoted
-    try:
-        parsed = yaml.safe_load(text)
-    except yaml.YAMLError:
-        parsed = None
-    if parsed != text:
-        text = "'" + text.replace("'", "''") + "'"
-    return text
-
-
-def dp_from_n_p(s: float, n_p: float) -> float:
-    """dp = s / n_p, rounded to 15 significant digits (0.01 / 0.4 gives 0.025, not
-    0.024999999999999998; the change is below float64 round-off of any physical quantity)."""
-    return float(f"{float(s) / float(n_p):.15g}")
-
-
-def _kind(value: Any) -> str:
-    if isinstance(value, bool):
-        return "boolean"
-    if isinstance(value, (int, float)):
-        return "number"
-    if isinstance(value, str):
-        return "string"
-    return type(value).__name__
-
-
-# ----------------------------------------------------------------------------- config merging
-
-
-def deep_merge(base: dict, overlay: dict) -> dict:
-    """Recursive dict update (overlay wins) returning a new dict."""
-    out = copy.deepcopy(base)
-    for key, val in overlay.items():
-        if isinstance(val, dict) and isinstance(out.get(key), dict):
-            out[key] = deep_merge(out[key], val)
-        else:
-            out[key] = copy.deepcopy(val)
-    return out
-
-
-def apply_preset(config: dict) -> dict:
-    """Return the effective sweep: the top-level keys overlaid by ``presets[preset]``.
-
-    A preset replaces ``axes`` and ``exclude`` wholesale (a preset defines its own grid) and
-    merges every other mapping (``fixed``, ``estimates``, ...) key by key.
-    """
-    name = config.get("preset", "default")
-    presets = config.get("presets") or {}
-    if name not in presets:
-        known = ", ".join(sorted(presets)) or "(none)"
-        raise SweepConfigError(f"preset: unknown preset {name!r}; known presets: {known}")
-    overlay = presets[name] or {}
-    base = {k: v for k, v in config.items() if k not in ("presets",)}
-    replaced = {k: copy.deepcopy(overlay[k]) for k in REPLACED_BY_PRESET if k in overlay}
-    merged = deep_merge(base, {k: v for k, v in overlay.items() if k not in REPLACED_BY_PRESET})
-    merged.update(replaced)
-    merged["preset"] = name
-    # an axis of the preset wins over a fixed key inherited from the top level (e.g. a top-level
-    # `fixed: {bc: dbc_all}` and a preset sweeping `bc`); n_p and dp count as one key
-    preset_axes = set((overlay.get("axes") or {}) if isinstance(overlay.get("axes"), dict) else ())
-    if preset_axes & {RESOLUTION_AXIS, "dp"}:
-        preset_axes |= {RESOLUTION_AXIS, "dp"}
-    inherited = flatten(base.get("fixed") or {}) if isinstance(base.get("fixed"), dict) else {}
-    own = flatten(overlay.get("fixed") or {}) if isinstance(overlay.get("fixed"), dict) else {}
-    drop = {k for k in inherited if k in preset_axes and k not in own}
-    if drop and isinstance(merged.get("fixed"), dict):
-        merged["fixed"] = {k: v for k, v in flatten(merged["fixed"]).items() if k not in drop}
-    return merged
-
-
-def flatten(mapping: dict, prefix: str = "") -> dict:
-    """{"a": {"b": 1}} -> {"a.b": 1}."""
-    out = {}
-    for key, val in mapping.items():
-        name = f"{prefix}{key}"
-        if isinstance(val, dict):
-            out.update(flatten(val, name + "."))
-        else:
-            out[name] = val
-    return out
-
-
-def lookup(case: dict, dotted: str):
-    """Value of a dotted key in the case mapping; KeyError if absent."""
-    node = case
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise KeyError(dotted)
-        node = node[part]
-    return node
 
 
 # ----------------------------------------------------------------------------- the sweep

@@ -1,0 +1,52 @@
+"""Presets of config/sweep.yaml: the effective sweep is the top level overlaid by one preset."""
+
+from __future__ import annotations
+
+import copy
+
+from sweep_values import RESOLUTION_AXIS, SweepConfigError, flatten
+
+#: keys a preset replaces wholesale (the grid of a preset is its own); every other
+#: mapping-valued key of a preset is merged recursively into the top-level one.
+REPLACED_BY_PRESET = ("axes", "exclude")
+
+
+def deep_merge(base: dict, overlay: dict) -> dict:
+    """Recursive dict update (overlay wins) returning a new dict."""
+    out = copy.deepcopy(base)
+    for key, val in overlay.items():
+        if isinstance(val, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], val)
+        else:
+            out[key] = copy.deepcopy(val)
+    return out
+
+
+def apply_preset(config: dict) -> dict:
+    """Return the effective sweep: the top-level keys overlaid by ``presets[preset]``.
+
+    A preset replaces ``axes`` and ``exclude`` wholesale (a preset defines its own grid) and
+    merges every other mapping (``fixed``, ``estimates``, ...) key by key.
+    """
+    name = config.get("preset", "default")
+    presets = config.get("presets") or {}
+    if name not in presets:
+        known = ", ".join(sorted(presets)) or "(none)"
+        raise SweepConfigError(f"preset: unknown preset {name!r}; known presets: {known}")
+    overlay = presets[name] or {}
+    base = {k: v for k, v in config.items() if k not in ("presets",)}
+    replaced = {k: copy.deepcopy(overlay[k]) for k in REPLACED_BY_PRESET if k in overlay}
+    merged = deep_merge(base, {k: v for k, v in overlay.items() if k not in REPLACED_BY_PRESET})
+    merged.update(replaced)
+    merged["preset"] = name
+    # an axis of the preset wins over a fixed key inherited from the top level (e.g. a top-level
+    # `fixed: {bc: dbc_all}` and a preset sweeping `bc`); n_p and dp count as one key
+    preset_axes = set((overlay.get("axes") or {}) if isinstance(overlay.get("axes"), dict) else ())
+    if preset_axes & {RESOLUTION_AXIS, "dp"}:
+        preset_axes |= {RESOLUTION_AXIS, "dp"}
+    inherited = flatten(base.get("fixed") or {}) if isinstance(base.get("fixed"), dict) else {}
+    own = flatten(overlay.get("fixed") or {}) if isinstance(overlay.get("fixed"), dict) else {}
+    drop = {k for k in inherited if k in preset_axes and k not in own}
+    if drop and isinstance(merged.get("fixed"), dict):
+        merged["fixed"] = {k: v for k, v in flatten(merged["fixed"]).items() if k not in drop}
+    return merged
