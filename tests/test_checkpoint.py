@@ -47,6 +47,13 @@ def assert_same_measurements(a: xr.Dataset, b: xr.Dataset):
 
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
+    # Every process below must run the same machine code. Numba's freshly compiled code and the
+    # code it loads from its cache can round float32 sums differently (measured: 1e-7 relative in
+    # the boundary density rates, 5e-12 m in a water level), so a short run first fills the cache
+    # and the runs compared here all load from it (docs/performance.md, "Reproducibility").
+    warm = subprocess.run(cli(tmp_path_factory.mktemp("warm") / "run.nc", "--checkpoint-every", "0",
+                              "--set", "t_end=0.01"), capture_output=True, text=True, cwd=ROOT)
+    assert warm.returncode == 0, warm.stderr
     out = tmp_path_factory.mktemp("ref") / "run.nc"
     proc = subprocess.run(cli(out, "--checkpoint-every", "0"), capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
@@ -55,13 +62,6 @@ def uninterrupted(tmp_path_factory):
         return ds.load()
 
 
-# Known defect (issue 11 note, 2026-12-15): since the single-precision pair loops, this run
-# differs from the uninterrupted one by about 1e-11 m in a water level when it runs inside the
-# whole suite from a cold Numba cache (it passes alone, with a warm cache). The difference is
-# already there at the first sample, before the kill, so it is not the checkpoint. The bitwise
-# check stays, so that the test passes (XPASS) once the cause is found.
-@pytest.mark.xfail(strict=False, reason="process-to-process round-off (1e-11 m) since the float32 loops; "
-                                        "bitwise resume not yet restored, see the issue 11 note")
 def test_killed_run_resumes_to_the_same_measurements(tmp_path, uninterrupted):
     out = tmp_path / "run.nc"
     where = ck.folder(out)
