@@ -46,7 +46,25 @@ PARAMETERS: dict[str, Parameter] = {
     "visco_bound_factor": Parameter(1.0, float, "multiplier of alpha between fluid and boundary [-] "
                                     "([DSPH] ViscoBoundFactor)", minimum=0.0),
     "diffusion": Parameter("fourtakas", str, "density diffusion: molteni [MC09], fourtakas [FOU19] (hydrostatic "
-                           "part removed) or none", choices=("fourtakas", "molteni", "none")),
+                           "part removed; every fluid particle: [DSPH] DensityDT 3, 'Fourtakas full'), "
+                           "fourtakas_partial (the same, but none for a fluid particle with a boundary particle "
+                           "within 2h: [DSPH] DensityDT 2) or none; the default is the reference run's DDT 3 "
+                           "(issue 7)", choices=("fourtakas", "fourtakas_partial", "molteni", "none")),
+    "ddt_hydrostatic": Parameter("exact", str, "hydrostatic part of the Fourtakas term: exact, "
+                                 "rho0 ((1 + rho0 g z_ab / B)^(1/gamma) - 1) ([FOU19] eq. 9, as [DSPH] "
+                                 "JSphCpu.cpp evaluates it), or linear, its first term rho0 g z_ab / c0^2",
+                                 choices=("exact", "linear")),
+    "visc_cbar": Parameter("c0", str, "sound speed cbar_ab of the artificial viscosity: c0 ([DSPH] "
+                           "JSphCpu.cpp InteractionForcesFluid) or local, (c_a + c_b) / 2 ([MON])",
+                           choices=("c0", "local")),
+    "continuity": Parameter("dsph", str, "continuity sum of fluid and DBC particles: dsph, "
+                            "sum_b m_b v_ab . grad W_ab rho_a / rho_b ([DSPH] JSphCpu.cpp "
+                            "InteractionForcesFluid / InteractionForcesBound), or monaghan, without "
+                            "rho_a / rho_b ([MON] eq. 4.3)", choices=("dsph", "monaghan")),
+    "dt_rule": Parameter("dsph", str, "inputs of the CFL time step: dsph, max(c0, 10 v_max), |dv/dt| without "
+                         "gravity and the largest signed v_ab . r_ab / (r^2 + eta^2) ([DSPH] "
+                         "JSphCpu::DtVariable), or local, the largest local sound speed, |dv/dt| with gravity "
+                         "and the largest |v_ab . r_ab| / (r^2 + eta^2)", choices=("dsph", "local")),
     "delta": Parameter(0.1, float, "density diffusion coefficient [-] ([DSPH] DensityDT value)",
                        minimum=0.0, maximum=1.0),
     "coef_sound": Parameter(20.0, float, "c0 = coef_sound * sqrt(g h_swl) [-] ([DSPH] CoefSound)", above=0.0),

@@ -83,13 +83,26 @@ def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: f
 
 
 def variable_dt(h: float, cfl: float, ax: np.ndarray, ay: np.ndarray, az: np.ndarray,
-                visc_dt: np.ndarray, c_max: float) -> float:
+                visc_dt: np.ndarray, sound: float) -> float:
     """dt = CFL min(dt_f, dt_cv) (Monaghan & Kos 1999; Dominguez et al. 2022, eq. 24) [s].
 
-    dt_f = min_a sqrt(h / |F_a|), dt_cv = h / (c_max + h max_ab |v_ab . r_ab| / (r_ab^2 + eta^2)).
+    dt_f = min_a sqrt(h / |F_a|), dt_cv = h / (sound + h max_a visc_dt_a).  The case key
+    ``dt_rule`` picks the inputs (solver/simulation.py, docs/physics.md section 7):
+
+    - ``dsph``, DualSPHysics v5.4 (JSphCpu::DtVariable, with AceMax from the interaction before
+      gravity is added and ViscDtMax from InteractionForcesFluid): F_a without gravity,
+      sound = max(c0, 10 v_max) (``dsph_sound_term``), visc_dt the largest signed
+      v_ab . r_ab / (r^2 + eta^2), at least 0;
+    - ``local``: F_a with gravity, sound = the largest local sound speed, visc_dt the largest
+      |v_ab . r_ab| / (r^2 + eta^2).
     """
     f_max = math.sqrt(float(np.max(ax * ax + ay * ay + az * az))) if len(ax) else 0.0
     dt_f = math.sqrt(h / f_max) if f_max > 0.0 else math.inf
     v_max = float(np.max(visc_dt)) if len(visc_dt) else 0.0
-    dt_cv = h / (c_max + h * v_max)
+    dt_cv = h / (sound + h * v_max)
     return cfl * min(dt_f, dt_cv)
+
+
+def dsph_sound_term(c0: float, v_max: float) -> float:
+    """max(c0, 10 v_max) [m/s], the sound term of DualSPHysics v5.4's time step (JSphCpu::DtVariable)."""
+    return max(c0, 10.0 * v_max)

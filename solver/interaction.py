@@ -9,7 +9,7 @@ share the work evenly.  The pair arithmetic is single precision, the sums per pa
 (single.py, docs/performance.md).
 
 Equations (docs/physics.md sections 4-5; Monaghan 1992, 2005):
-  d rho_a/dt = sum_b m_b v_ab . grad_a W_ab + D_a            (continuity + density diffusion)
+  d rho_a/dt = sum_b m_b v_ab . grad_a W_ab [rho_a/rho_b] + D_a  (continuity + density diffusion)
   d v_a/dt   = -sum_b m_b ((p_a + p_b)/(rho_a rho_b) + Pi_ab) grad_a W_ab + g
 """
 from __future__ import annotations
@@ -25,7 +25,8 @@ from .kernel import wendland_grad_factor_unchecked
 from .single import candidates
 from .state import AX, AY, AZ, DRHO, VISC_DT, X, Y, Z
 from .simd import FOUR, HALF, ONE, R2_MIN, TWO, ZERO, fmax
-from .pairs import approach_rate, artificial_viscosity, continuity_term, density_diffusion, momentum_factor
+from .pairs import (approach_rate, artificial_viscosity, continuity_term, density_diffusion, hydrostatic_difference,
+                    inverse_distance2, momentum_factor)
 
 
 def row_work() -> np.ndarray:
@@ -49,37 +50,45 @@ def _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k):
 
 @njit(cache=True, inline="always")
 def _sum_neighbours(i, a, b, lo, hi, k, alpha, diffusion):
-    """The sums (ax, ay, az, drho, visc_dt) of particle a[i] over its neighbours b[lo:hi] within 2h.
+    """The sums (ax, ay, az, drho, ddt, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
+    within 2h: ddt is the density diffusion (kept apart from drho for ``fourtakas_partial``) and
+    count the number of neighbours.
 
     Single precision (single.py): ``a`` and ``b`` are float32 views and ``k`` float32 constants, so
     the loop runs 8 candidates per AVX2 instruction; the caller adds the row sums in float64.
     Branch-free, so that the compiler runs it on several candidates at once (SIMD): a candidate
     outside the support gets inside = 0 and adds exactly nothing (the Wendland factor is also zero
     there); the pair with itself (r = 0) is excluded the same way.  ``diffusion`` (a compile-time
-    constant) adds the delta-SPH term: fluid-fluid pairs only.
+    constant) adds the delta-SPH term: fluid-fluid pairs only.  The parity options (parity.py)
+    enter as 0/1 factors of k.
     """
     support2 = FOUR * k.h * k.h
     inv_h = ONE / k.h
     xi, yi, zi = a.x[i], a.y[i], a.z[i]
     vxi, vyi, vzi = a.vx[i], a.vy[i], a.vz[i]
     ei, pi, ci, inv_rhoi = a.rho_excess[i], a.p[i], a.c[i], a.inv_rho[i]
-    sax, say, saz, sdrho, vmax = ZERO, ZERO, ZERO, ZERO, ZERO
+    ratio_i = k.cont_ratio * (k.rho0 + ei)          # continuity factor cont_one + ratio_i / rho_b
+    sax, say, saz, sdrho, sddt, vmax, count = ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO
     span, hi = candidates(lo, hi)
     for j in span:
         rx, ry, rz, r2, inside, f, vdotr = _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k)
         ej = b.rho_excess[j]
         inv_rhoj = b.inv_rho[j]
-        sdrho += continuity_term(k.mass, vdotr, f)
+        inv_d2 = inverse_distance2(r2, k.eta2)
+        sdrho += continuity_term(k.mass, vdotr, f, k.cont_one + ratio_i * inv_rhoj)
         if diffusion:      # rho_a - rho_b = excess_a - excess_b
-            sdrho += density_diffusion(k.ddt_coef, ei, ej, inv_rhoj, k.mass, rz, k.hydro_coef, f)
+            rho_h = hydrostatic_difference(rz, k.hydro_coef, k.hydro_c2, k.hydro_c3, k.hydro_c4)
+            sddt += density_diffusion(k.ddt_coef, ei, ej, inv_rhoj, k.mass, rho_h, f, r2, inv_d2)
         rho_bar = k.rho0 + HALF * (ei + ej)
-        visc = artificial_viscosity(alpha, k.h, vdotr, r2, k.eta2, HALF * (ci + b.c[j]), rho_bar)
+        c_bar = k.cbar_c0 + k.cbar_local * (ci + b.c[j])
+        visc = artificial_viscosity(alpha, k.h, vdotr, inv_d2, c_bar, rho_bar)
         kk = momentum_factor(k.mass, pi, b.p[j], inv_rhoi, inv_rhoj, visc, f)
         sax -= kk * rx
         say -= kk * ry
         saz -= kk * rz
-        vmax = fmax(vmax, inside * approach_rate(vdotr, r2, k.eta2))
-    return sax, say, saz, sdrho, vmax
+        vmax = fmax(vmax, inside * approach_rate(vdotr, inv_d2, k.visc_dt_mirror))
+        count += inside
+    return sax, say, saz, sdrho, sddt, vmax, count
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -89,26 +98,32 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out)
 
     pos: the float64 fluid state (its x, y, z rows place the stencil exactly as the sort did);
     fluid, bound: float32 views (single.py); k: float32 pair constants; gravity [m/s^2] float64.
+    With k.ddt_partial = 1 (DualSPHysics' DDT type 2, parity.ddt_partial) a particle with a
+    boundary neighbour gets no density diffusion.
     Outputs are a plain array: Numba 0.68 silently drops writes inside prange to arrays held in
     a tuple."""
     for i in prange(nf):
         rows = work[numba.get_thread_id()]
         n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
-        sax, say, saz, sdrho, vmax = 0.0, 0.0, 0.0, 0.0, 0.0
+        sax, say, saz, sdrho, sddt, vmax, walls = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         for r in range(n):
-            rax, ray, raz, rdrho, rv = _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]],
-                                                       k, k.alpha, True)
-            bax, bay, baz, bdrho, bv = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]], bstart[rows[r, 1]],
-                                                       k, k.alpha_bound, False)
+            rax, ray, raz, rdrho, rddt, rv, _ = _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]],
+                                                                fstart[rows[r, 1]], k, k.alpha, True)
+            bax, bay, baz, bdrho, _, bv, bn = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]],
+                                                              bstart[rows[r, 1]], k, k.alpha_bound, False)
             sax += np.float64(rax) + np.float64(bax)
             say += np.float64(ray) + np.float64(bay)
             saz += np.float64(raz) + np.float64(baz)
             sdrho += np.float64(rdrho) + np.float64(bdrho)
+            sddt += np.float64(rddt)
+            walls += np.float64(bn)
             vmax = fmax(vmax, np.float64(fmax(rv, bv)))
+        if walls > 0.0 and k.ddt_partial > ZERO:
+            sddt = 0.0
         out[AX, i] = sax
         out[AY, i] = say
         out[AZ, i] = saz - gravity
-        out[DRHO, i] = sdrho
+        out[DRHO, i] = sdrho + sddt
         out[VISC_DT, i] = vmax
 
 
@@ -127,7 +142,9 @@ def active_boundary(nb, bound, bmode, fstart, g, flag) -> np.ndarray:
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def boundary_rates(active, pos, bound, fluid, fstart, g, k, work, drho):
-    """DBC density rate [kg/(m^3 s)] of the boundary particles listed in ``active``.
+    """DBC density rate [kg/(m^3 s)] of the boundary particles listed in ``active``: the continuity
+    sum, with DualSPHysics' rho_a / rho_b factor under ``continuity: dsph`` (JSphCpu.cpp
+    InteractionForcesBound; parity.continuity_factors).
 
     pos: the float64 boundary state (stencil placement); bound, fluid: float32 views; k: float32
     constants.  The caller zeroes drho first: resting and mDBC particles (density from their ghost
@@ -141,13 +158,14 @@ def boundary_rates(active, pos, bound, fluid, fstart, g, k, work, drho):
         n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
         xi, yi, zi = bound.x[i], bound.y[i], bound.z[i]
         vxi, vyi, vzi = bound.vx[i], bound.vy[i], bound.vz[i]
+        ratio_i = k.cont_ratio * (k.rho0 + bound.rho_excess[i])   # rho_a / rho_b factor (parity.py)
         sdrho = 0.0
         for r in range(n):
             row_sum = ZERO
             span, hi = candidates(fstart[rows[r, 0]], fstart[rows[r, 1]])
             for j in span:
                 f, vdotr = _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, fluid, j, hi, support2, inv_h, k)[5:]
-                row_sum += continuity_term(k.mass, vdotr, f)
+                row_sum += continuity_term(k.mass, vdotr, f, k.cont_one + ratio_i * fluid.inv_rho[j])
             sdrho += np.float64(row_sum)
         drho[i] = sdrho
 

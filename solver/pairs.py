@@ -8,43 +8,65 @@ from __future__ import annotations
 
 from numba import njit
 
-from .simd import ZERO
+from .simd import ONE, ZERO, fmax
 
 
 @njit(cache=True, inline="always")
-def continuity_term(m_b, vdotr, f):
-    """m_b v_ab . grad_a W_ab (Monaghan 1992, eq. 4.3; docs/physics.md section 4) [kg/(m^3 s)]."""
-    return m_b * vdotr * f
+def continuity_term(m_b, vdotr, f, scale):
+    """m_b v_ab . grad_a W_ab times ``scale`` [kg/(m^3 s)].
+
+    scale = 1 is Monaghan 1992, eq. 4.3; scale = rho_a / rho_b is DualSPHysics v5.4
+    (JSphCpu.cpp InteractionForcesFluid / InteractionForcesBound); parity.continuity_factors.
+    """
+    return m_b * vdotr * f * scale
 
 
 @njit(cache=True, inline="always")
-def artificial_viscosity(alpha, h, vdotr, r2, eta2, c_bar, rho_bar):
+def inverse_distance2(r2, eta2):
+    """1 / (r_ab^2 + eta^2) [1/m^2], shared by the viscosity, the diffusion and the time-step terms."""
+    return ONE / (r2 + eta2)
+
+
+@njit(cache=True, inline="always")
+def artificial_viscosity(alpha, h, vdotr, inv_d2, c_bar, rho_bar):
     """Monaghan artificial viscosity Pi_ab [m^5/(kg s^2)] (Monaghan 1992, eq. 4.2).
 
     Pi_ab = -alpha c_bar mu_ab / rho_bar with mu_ab = h v_ab . r_ab / (r_ab^2 + eta^2) for
-    approaching pairs (v_ab . r_ab < 0), else 0.
+    approaching pairs (v_ab . r_ab < 0), else 0; inv_d2 = 1 / (r_ab^2 + eta^2).  c_bar is c0
+    (DualSPHysics v5.4, JSphCpu.cpp InteractionForcesFluid) or (c_a + c_b) / 2 (parity.viscosity_cbar).
     """
     if vdotr >= ZERO:
         return ZERO
-    mu = h * vdotr / (r2 + eta2)
+    mu = h * vdotr * inv_d2
     return -alpha * c_bar * mu / rho_bar
 
 
 @njit(cache=True, inline="always")
-def density_diffusion(coef, rho_a, rho_b, inv_rho_b, m_b, dz, hydro_coef, f):
+def hydrostatic_difference(dz, k1, k2, k3, k4):
+    """Fourtakas hydrostatic density difference rho^H_ab [kg/m^3] as a polynomial in z_ab = dz.
+
+    rho0 ((1 + rho0 g z_ab / B)^(1/gamma) - 1) (Fourtakas et al. 2019, eq. 9; DualSPHysics v5.4
+    JSphCpu.cpp InteractionForcesFluid, DDT2 branch) summed as its binomial series to z_ab^4, or
+    its first term rho0 g z_ab / c0^2 (k2 = k3 = k4 = 0); coefficients: parity.hydrostatic_coefficients.
+    """
+    return dz * (k1 + dz * (k2 + dz * (k3 + dz * k4)))
+
+
+@njit(cache=True, inline="always")
+def density_diffusion(coef, rho_a, rho_b, inv_rho_b, m_b, rho_h, f, r2, inv_d2):
     """Delta-SPH density diffusion term of particle a from neighbour b [kg/(m^3 s)].
 
     Molteni & Colagrossi 2009 (eq. 12) written as delta h c0 times the Brookshaw Laplacian of
-    rho: 2 delta h c0 (rho_a - rho_b) (r_ab . grad_a W_ab) / r_ab^2 V_b = coef (rho_a - rho_b) F V_b,
-    with coef = 2 delta h c0 and V_b = m_b / rho_b.
+    rho: 2 delta h c0 (rho_a - rho_b) (r_ab . grad_a W_ab) / (r_ab^2 + eta^2) V_b
+    = coef (rho_a - rho_b) F r^2 / (r^2 + eta^2) V_b, with coef = 2 delta h c0 and V_b = m_b / rho_b.
+    The eta^2 in the denominator is DualSPHysics v5.4's (JSphCpu.cpp InteractionForcesFluid:
+    ``/(rr2+Eta2)``); it scales the nearest neighbours' term by about 0.97.
 
-    Fourtakas et al. 2019 (eq. 9) subtract the hydrostatic density difference
-    rho^H_ab = rho0 [(1 + rho0 g z_ab / B)^(1/gamma) - 1], z_ab = z_a - z_b. It is used here to
-    first order, rho^H_ab = rho0 g z_ab / c0^2 = hydro_coef * z_ab; the neglected term is
-    O((g z_ab / c0^2)^2) < 1e-6 relative for |z_ab| < 2h.  hydro_coef = 0 gives Molteni-Colagrossi.
+    Fourtakas et al. 2019 (eq. 9) subtract the hydrostatic density difference rho_h = rho^H_ab
+    (``hydrostatic_difference``); rho_h = 0 gives Molteni-Colagrossi.
     """
-    drho = rho_a - rho_b + hydro_coef * dz
-    return coef * drho * f * m_b * inv_rho_b
+    drho = rho_a - rho_b + rho_h
+    return coef * drho * f * r2 * inv_d2 * m_b * inv_rho_b
 
 
 @njit(cache=True, inline="always")
@@ -61,6 +83,11 @@ def momentum_factor(m_b, p_a, p_b, inv_rho_a, inv_rho_b, visc, f):
 
 
 @njit(cache=True, inline="always")
-def approach_rate(vdotr, r2, eta2):
-    """|v_ab . r_ab| / (r_ab^2 + eta^2) [1/s], the viscous term of the time-step limit."""
-    return abs(vdotr) / (r2 + eta2)
+def approach_rate(vdotr, inv_d2, mirror):
+    """The viscous term of the time-step limit [1/s]: max(s, mirror s), s = v_ab . r_ab / (r_ab^2 + eta^2).
+
+    mirror = -1 gives |s| (``dt_rule: local``); mirror = 0 gives max(s, 0), DualSPHysics v5.4's
+    signed form (JSphCpu.cpp InteractionForcesFluid: visc = max(dot_rr2, visc)); parity.visc_dt_mirror.
+    """
+    s = vdotr * inv_d2
+    return fmax(s, mirror * s)

@@ -18,6 +18,7 @@ from .interaction import active_boundary, boundary_rates, count_pairs, fluid_rat
 from .kernel import alpha_d
 from .mdbc import DET_MIN, mdbc_density, mdbc_work
 from .output import build_dataset, run_attributes
+from .parity import hydrostatic_coefficients, parity_constants
 from .sensors import place_sensors
 from .single import LANES, SINGLE_ROWS, fill_single, single_constants, single_view
 from .state import (AX, AY, AZ, BODY, BOUND_ROWS, C, DRHO, EOS_ROWS, FLUID_ROWS, GATE, GX, GY, GZ, MODE, RATE_ROWS,
@@ -114,10 +115,11 @@ class Simulation:
         self.a_d = alpha_d(d.h)
         self.eta2 = ETA2_FACTOR * d.h * d.h
         self.ddt_coef = 0.0 if c["diffusion"] == "none" else 2.0 * c["delta"] * d.h * d.c0
-        self.hydro_coef = c["rho0"] * c["gravity"] / d.c0**2 if c["diffusion"] == "fourtakas" else 0.0
+        self.hydro_coef = hydrostatic_coefficients(c, d.b)[0]
         self.alpha_bound = c["alpha"] * c["visco_bound_factor"]
         self.pair_constants = PairConstants(d.h, self.a_d, d.mass, c["alpha"], self.alpha_bound, self.eta2,
-                                            self.ddt_coef, self.hydro_coef, c["gravity"], c["rho0"])
+                                            self.ddt_coef, self.hydro_coef, c["gravity"], c["rho0"],
+                                            *parity_constants(c, d.c0, d.b))
         self.pair_constants32 = single_constants(self.pair_constants)
         self.centre = 0.5 * (np.array(self.grid.origin) + np.array(self.grid.upper))   # of the float32 positions
         self.grid_args = self.grid.args()
@@ -189,11 +191,15 @@ class Simulation:
         self._clock("boundary_loop", t0)
 
     def _time_step(self) -> float:
-        nf = self.nf
+        nf, c = self.nf, self.case
         r = self.rates
-        c_max = float(np.max(self.fpc[C, :nf]))
-        dt = integrator.variable_dt(self.d.h, self.case["cfl"], r[AX, :nf], r[AY, :nf], r[AZ, :nf], r[VISC_DT, :nf],
-                                   c_max)
+        if c["dt_rule"] == "dsph":      # DualSPHysics v5.4 JSphCpu::DtVariable: no gravity, max(c0, 10 v_max)
+            v = self.fs[VX:VZ + 1, :nf]
+            v_max = math.sqrt(float(np.max(np.einsum("ij,ij->j", v, v)))) if nf else 0.0
+            sound, az = integrator.dsph_sound_term(self.d.c0, v_max), r[AZ, :nf] + c["gravity"]
+        else:
+            sound, az = float(np.max(self.fpc[C, :nf])), r[AZ, :nf]
+        dt = integrator.variable_dt(self.d.h, c["cfl"], r[AX, :nf], r[AY, :nf], az, r[VISC_DT, :nf], sound)
         guards.check_time_step(self, dt)
         return dt
 

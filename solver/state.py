@@ -60,12 +60,22 @@ class PairConstants(NamedTuple):
     alpha_bound: float    # artificial viscosity, fluid-boundary [-]
     eta2: float           # 0.01 h^2 regularisation [m^2]
     ddt_coef: float       # 2 delta h c0, density diffusion [m^2/s]
-    hydro_coef: float     # rho0 g / c0^2, Fourtakas hydrostatic part [kg/m^4]
+    hydro_coef: float     # rho0 g / c0^2, Fourtakas hydrostatic part, first order in z_ab [kg/m^4]
     gravity: float        # [m/s^2], acting in -z
     rho0: float           # reference density [kg/m^3]
+    # parity options (solver/parity.py says where each comes from); each picks a formula by 0/1 factors
+    hydro_c2: float       # Fourtakas hydrostatic part, terms in z_ab^2 .. z_ab^4 (0 = linearised)
+    hydro_c3: float       # [kg/m^5], [kg/m^6], [kg/m^7]
+    hydro_c4: float
+    ddt_partial: float    # 1 = no diffusion for a fluid particle with a boundary neighbour (DDT type 2), else 0
+    cbar_c0: float        # viscosity cbar = cbar_c0 + cbar_local (c_a + c_b) [m/s]: (c0, 0) or (0, 1/2)
+    cbar_local: float
+    cont_one: float       # continuity factor cont_one + cont_ratio rho_a / rho_b: (0, 1) dsph, (1, 0) monaghan
+    cont_ratio: float
+    visc_dt_mirror: float # dt viscous term max(s, mirror s), s = v_ab . r_ab / (r^2 + eta^2): -1 = |s|, 0 = signed
 
 
-# rows of the fluid rates array: acceleration [m/s^2], density rate [kg/(m^3 s)], and the largest
-# |v_ab . r_ab| / (r_ab^2 + eta^2) [1/s] for the time step
+# rows of the fluid rates array: acceleration [m/s^2], density rate [kg/(m^3 s)], and the viscous
+# term of the time step, the largest |v_ab . r_ab| / (r_ab^2 + eta^2) or its signed form [1/s]
 AX, AY, AZ, DRHO, VISC_DT = range(5)
 RATE_ROWS = 5

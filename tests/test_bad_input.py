@@ -6,6 +6,7 @@ The solver CLI runs in-process (``solver.cli.main``): validation comes before an
 """
 import copy
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -188,3 +189,16 @@ def test_bad_sweep_config_stops_the_dry_run(tmp_path, overlay, words):
     for word in words:
         assert word in text, (word, text[-3000:])
     assert not (tmp_path / "results").exists()
+
+
+@pytest.mark.parametrize("key, bad, allowed", [
+    ("visc_cbar", "mean", "['c0', 'local']"),
+    ("continuity", "dsph2", "['dsph', 'monaghan']"),
+    ("diffusion", "fourtakas2", "['fourtakas', 'fourtakas_partial', 'molteni', 'none']"),
+    ("ddt_hydrostatic", "quadratic", "['exact', 'linear']"),
+    ("dt_rule", "c0", "['dsph', 'local']"),
+])
+def test_parity_option_errors_name_the_key_the_value_and_the_choices(key, bad, allowed):
+    from solver.case import CaseError, load_case
+    with pytest.raises(CaseError, match=re.escape(f"{key}='{bad}': allowed values are {allowed}")):
+        load_case(HYDRO, [f"{key}={bad}"])

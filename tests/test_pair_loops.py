@@ -66,8 +66,19 @@ def _tait(rho, sim):
     return sim.d.b * (r**7 - 1.0), sim.d.c0 * r**3
 
 
+def _hydrostatic(dz, sim):
+    """Fourtakas' rho^H_ab: exact (pow, in float64) or its first term (docs/physics.md section 4)."""
+    c, d = sim.case, sim.d
+    if c["diffusion"] not in ("fourtakas", "fourtakas_partial"):
+        return 0.0 * dz
+    if c["ddt_hydrostatic"] == "linear":
+        return c["rho0"] * c["gravity"] * dz / d.c0**2
+    return c["rho0"] * ((1.0 + c["rho0"] * c["gravity"] * dz / d.b) ** (1.0 / 7.0) - 1.0)
+
+
 def _reference_rates(sim):
-    """ax, ay, az, drho, visc_dt of every fluid particle from all pairs (NumPy, no cells)."""
+    """ax, ay, az, drho, visc_dt of every fluid particle from all pairs (NumPy, no cells), for the
+    case's parity options (visc_cbar, continuity, diffusion, ddt_hydrostatic, dt_rule)."""
     c, d = sim.case, sim.d
     h, m, a_d = d.h, d.mass, sim.a_d
     eta2 = 0.01 * h * h
@@ -76,8 +87,9 @@ def _reference_rates(sim):
     f_p, f_c = _tait(f_rho, sim)
     b_p, b_c = _tait(b_rho, sim)
     out = np.zeros((5, sim.nf))
-    hydro = c["rho0"] * c["gravity"] / d.c0**2
-    ddt = 2.0 * c["delta"] * h * d.c0
+    ddt_sum = np.zeros(sim.nf)
+    has_wall = np.zeros(sim.nf, bool)
+    ddt = 0.0 if c["diffusion"] == "none" else 2.0 * c["delta"] * h * d.c0
     for pos, vel, rho, p, cs, alpha, fluid in ((f_pos, f_vel, f_rho, f_p, f_c, c["alpha"], True),
                                                (b_pos, b_vel, b_rho, b_p, b_c, c["alpha"] * c["visco_bound_factor"], False)):
         r = f_pos[:, None, :] - pos[None, :, :]
@@ -89,19 +101,40 @@ def _reference_rates(sim):
         vr = (v * r).sum(-1)
         rho_i, rho_j = f_rho[:, None], rho[None, :]
         mu = h * vr / (r2 + eta2)
-        visc = np.where(vr < 0, -alpha * 0.5 * (f_c[:, None] + cs[None, :]) * mu / (0.5 * (rho_i + rho_j)), 0.0)
+        cbar = d.c0 if c["visc_cbar"] == "c0" else 0.5 * (f_c[:, None] + cs[None, :])
+        visc = np.where(vr < 0, -alpha * cbar * mu / (0.5 * (rho_i + rho_j)), 0.0)
         k = m * ((f_p[:, None] + p[None, :]) / (rho_i * rho_j) + visc) * F
         out[:3] -= np.einsum("ij,ijk->ki", k, r)
-        out[3] += (m * vr * F).sum(1)
+        ratio = rho_i / rho_j if c["continuity"] == "dsph" else 1.0
+        out[3] += (m * vr * F * ratio).sum(1)
         if fluid:
-            out[3] += (ddt * (rho_i - rho_j + hydro * r[..., 2]) * F * m / rho_j).sum(1)
-        out[4] = np.maximum(out[4], np.where(near, np.abs(vr) / (r2 + eta2), 0.0).max(1))
+            drho = rho_i - rho_j + _hydrostatic(r[..., 2], sim)
+            ddt_sum += (ddt * drho * F * r2 / (r2 + eta2) * m / rho_j).sum(1)
+        else:
+            has_wall = near.any(1)
+        s = vr / (r2 + eta2)
+        term = np.abs(s) if c["dt_rule"] == "local" else s
+        out[4] = np.maximum(out[4], np.where(near, term, 0.0).max(1))
+    if c["diffusion"] == "fourtakas_partial":
+        ddt_sum[has_wall] = 0.0
+    out[3] += ddt_sum
     out[2] -= c["gravity"]
     return out
 
 
-def test_fluid_rates_match_the_equations_summed_over_all_pairs():
-    sim = _perturbed(["alpha=0.05", "visco_bound_factor=0.5"])
+LEGACY = ["visc_cbar=local", "continuity=monaghan", "ddt_hydrostatic=linear", "dt_rule=local"]
+
+
+@pytest.mark.parametrize("options", [
+    [],                                                  # the defaults: DualSPHysics v5.4's choices
+    LEGACY,                                              # the solver's formulas before issue 12 item 5
+    ["diffusion=fourtakas_partial", "dt_rule=local"],
+    ["diffusion=molteni", "visc_cbar=local"],
+    ["coef_sound=5"],                  # a soft fluid, where the exact and the linear hydrostatic part differ
+    ["coef_sound=5", "ddt_hydrostatic=linear"],
+], ids=["dsph", "legacy", "fourtakas_partial", "molteni", "exact_soft", "linear_soft"])
+def test_fluid_rates_match_the_equations_summed_over_all_pairs(options):
+    sim = _perturbed(["alpha=0.05", "visco_bound_factor=0.5"] + options)
     ref = _reference_rates(sim)
     got = sim.rates[:, :sim.nf]
     for row, name in ((AX, "ax"), (AY, "ay"), (AZ, "az"), (DRHO, "drho"), (VISC_DT, "visc_dt")):
@@ -109,8 +142,32 @@ def test_fluid_rates_match_the_equations_summed_over_all_pairs():
         assert np.abs(got[row] - ref[row]).max() <= SINGLE_RTOL * scale, name
 
 
-def test_dbc_boundary_density_rate_matches_the_continuity_sum():
-    sim = _perturbed([])
+def test_fourtakas_partial_drops_the_diffusion_of_particles_near_a_wall_only():
+    full, partial = _perturbed([]), _perturbed(["diffusion=fourtakas_partial"])
+    changed = full.rates[DRHO, :full.nf] != partial.rates[DRHO, :partial.nf]
+    assert 50 < np.count_nonzero(changed) < full.nf - 50    # the layers at the walls and floor, not the interior
+
+
+def test_hydrostatic_series_is_the_exact_fourtakas_term_and_linear_its_first_order():
+    from solver.derived import derive
+    from solver.pairs import hydrostatic_difference
+    from solver.parity import hydrostatic_coefficients
+    for coef_sound in (20.0, 5.0):                   # |x| = rho0 g 2h / B up to 0.1
+        case = load_case(CASE, [f"coef_sound={coef_sound}"])
+        d = derive(case)
+        dz = np.linspace(-2 * d.h, 2 * d.h, 41)
+        rho0, g = case["rho0"], case["gravity"]
+        exact = rho0 * ((1 + rho0 * g * dz / d.b) ** (1 / 7) - 1)
+        got = hydrostatic_difference(dz, *hydrostatic_coefficients(case, d.b))
+        assert np.abs(got - exact).max() <= 2e-5 * np.abs(exact).max()
+        linear = hydrostatic_difference(dz, *hydrostatic_coefficients({**case, "ddt_hydrostatic": "linear"}, d.b))
+        assert linear == pytest.approx(rho0 * g * dz / d.c0**2, rel=1e-12)
+        assert np.abs(linear - exact).max() > 1e-3 * np.abs(exact).max()   # the two differ: the test can fail
+
+
+@pytest.mark.parametrize("continuity", ["dsph", "monaghan"])
+def test_dbc_boundary_density_rate_matches_the_continuity_sum(continuity):
+    sim = _perturbed([f"continuity={continuity}"])
     h, m = sim.d.h, sim.d.mass
     b_pos, b_vel = sim.bs[X:Z + 1, :sim.nb].T, sim.bs[VX:VZ + 1, :sim.nb].T
     f_pos, f_vel = sim.fs[X:Z + 1, :sim.nf].T, sim.fs[VX:VZ + 1, :sim.nf].T
@@ -118,7 +175,8 @@ def test_dbc_boundary_density_rate_matches_the_continuity_sum():
     r2 = (r**2).sum(-1)
     q = np.sqrt(r2) / h
     F = np.where(r2 < 4 * h * h, -5.0 * sim.a_d * np.clip(1 - q / 2, 0, None) ** 3 / h**2, 0.0)
-    ref = (m * ((b_vel[:, None, :] - f_vel[None, :, :]) * r).sum(-1) * F).sum(1)
+    ratio = sim.bs[RHO, :sim.nb, None] / sim.fs[RHO, None, :sim.nf] if continuity == "dsph" else 1.0
+    ref = (m * ((b_vel[:, None, :] - f_vel[None, :, :]) * r).sum(-1) * F * ratio).sum(1)
     assert np.count_nonzero(ref) > 100          # the walls and floor under the water
     assert np.abs(sim.brates[:sim.nb] - ref).max() <= SINGLE_RTOL * np.abs(ref).max()
 

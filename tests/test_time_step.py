@@ -6,7 +6,7 @@ import pytest
 
 from solver.case import load_case
 from solver.derived import derive
-from solver.integrator import variable_dt
+from solver.integrator import dsph_sound_term, variable_dt
 
 CASE = "config/cases/spheric_test2.yaml"
 
@@ -25,7 +25,7 @@ def test_negative_h_swl_is_rejected():
         load_case(CASE, ["h_swl=-0.1"])
 
 
-H, CFL, C_MAX = 0.094, 0.2, 45.0
+H, CFL, C_MAX = 0.094, 0.2, 45.0     # C_MAX: the sound term of either dt_rule
 
 
 def rates(n=5, accel=9.81, visc=0.0):
@@ -42,3 +42,30 @@ def test_large_force_limits_the_step():
     ax, ay, az, visc = rates(accel=1.0e6)
     dt = variable_dt(H, CFL, ax, ay, az, visc, C_MAX)
     assert dt == pytest.approx(CFL * math.sqrt(H / 1.0e6))
+
+
+def test_dsph_sound_term_is_c0_unless_ten_times_the_fastest_particle_is_more():
+    assert dsph_sound_term(42.9, 2.0) == 42.9          # JSphCpu::DtVariable: max(c0, 10 v_max)
+    assert dsph_sound_term(42.9, 6.0) == pytest.approx(60.0)
+
+
+@pytest.mark.parametrize("rule", ["dsph", "local"])
+def test_time_step_of_a_simulation_follows_its_dt_rule(rule):
+    from solver.simulation import Simulation
+    from solver.state import AX, AZ, C, VISC_DT, VX, VZ
+    sim = Simulation(load_case("config/cases/hydrostatic.yaml", [f"dt_rule={rule}", "threads=1"]))
+    rng = np.random.default_rng(3)
+    sim.fs[VX:VZ + 1, :sim.nf] = rng.normal(0.0, 1.0, size=(3, sim.nf))   # 10 |v|_max > c0 = 19.8 m/s
+    sim._sort()
+    sim._rates()
+    r, h, n = sim.rates, sim.d.h, sim.nf
+    acc = r[AX:AZ + 1, :n].copy()
+    if rule == "dsph":
+        acc[2] += sim.case["gravity"]                                   # without gravity
+        sound = max(sim.d.c0, 10.0 * np.sqrt((sim.fs[VX:VZ + 1, :n] ** 2).sum(0)).max())
+        assert sound > sim.d.c0
+    else:
+        sound = sim.fpc[C, :n].max()
+    expected = sim.case["cfl"] * min(math.sqrt(h / np.sqrt((acc**2).sum(0)).max()),
+                                     h / (sound + h * r[VISC_DT, :n].max()))
+    assert sim._time_step() == pytest.approx(expected, rel=1e-12)
