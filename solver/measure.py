@@ -25,7 +25,7 @@ from numba import njit, prange
 
 from .cells import neighbour_rows, row_range
 from .kernel import wendland_grad_factor, wendland_w
-from .pairs import artificial_viscosity, momentum_factor
+from .pairs import artificial_viscosity, inverse_distance2, momentum_factor
 
 
 @njit(cache=True, parallel=True)
@@ -84,7 +84,8 @@ def boundary_forces(nb, bound, bbody, fluid, fstart, g, k, rows_work, out):
                 f = wendland_grad_factor(math.sqrt(r2) / h, k.a_d, h)
                 vdotr = (fluid.vx[j] - bound.vx[i]) * rx + (fluid.vy[j] - bound.vy[i]) * ry + \
                     (fluid.vz[j] - bound.vz[i]) * rz
-                visc = artificial_viscosity(k.alpha_bound, h, vdotr, r2, k.eta2, 0.5 * (fluid.c[j] + bound.c[i]),
+                c_bar = k.cbar_c0 + k.cbar_local * (fluid.c[j] + bound.c[i])     # as in the pair loops (visc_cbar)
+                visc = artificial_viscosity(k.alpha_bound, h, vdotr, inverse_distance2(r2, k.eta2), c_bar,
                                             0.5 * (fluid.rho[j] + bound.rho[i]))
                 kk = k.mass * momentum_factor(k.mass, fluid.p[j], bound.p[i], fluid.inv_rho[j], bound.inv_rho[i], visc, f)
                 sx += kk * rx
