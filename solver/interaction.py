@@ -49,36 +49,35 @@ def _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k):
 
 
 @njit(cache=True, inline="always")
-def _sum_neighbours(i, a, b, lo, hi, k, alpha, diffusion):
-    """The sums (ax, ay, az, drho, ddt, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
-    within 2h: ddt is the density diffusion (kept apart from drho for ``fourtakas_partial``) and
-    count the number of neighbours.
+def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion):
+    """The sums (ax, ay, az, drho, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
+    within 2h; count is the number of neighbours.
 
     Single precision (single.py): ``a`` and ``b`` are float32 views and ``k`` float32 constants, so
     the loop runs 8 candidates per AVX2 instruction; the caller adds the row sums in float64.
     Branch-free, so that the compiler runs it on several candidates at once (SIMD): a candidate
     outside the support gets inside = 0 and adds exactly nothing (the Wendland factor is also zero
     there); the pair with itself (r = 0) is excluded the same way.  ``diffusion`` (a compile-time
-    constant) adds the delta-SPH term: fluid-fluid pairs only.  The parity options (parity.py)
-    enter as 0/1 factors of k.
+    constant) adds the delta-SPH term with coefficient ``ddt_coef``: fluid-fluid pairs only.  The
+    parity options (parity.py) enter as 0/1 factors of k.
     """
     support2 = FOUR * k.h * k.h
     inv_h = ONE / k.h
     xi, yi, zi = a.x[i], a.y[i], a.z[i]
     vxi, vyi, vzi = a.vx[i], a.vy[i], a.vz[i]
     ei, pi, ci, inv_rhoi = a.rho_excess[i], a.p[i], a.c[i], a.inv_rho[i]
-    ratio_i = k.cont_ratio * (k.rho0 + ei)          # continuity factor cont_one + ratio_i / rho_b
-    sax, say, saz, sdrho, sddt, vmax, count = ZERO, ZERO, ZERO, ZERO, ZERO, ZERO, ZERO
+    ratio_i = k.cont_ratio * (k.rho0 + ei)          # continuity: m_b (cont_one + ratio_i / rho_b)
+    sax, say, saz, sdrho, vmax, count = ZERO, ZERO, ZERO, ZERO, ZERO, ZERO
     span, hi = candidates(lo, hi)
     for j in span:
         rx, ry, rz, r2, inside, f, vdotr = _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k)
         ej = b.rho_excess[j]
         inv_rhoj = b.inv_rho[j]
         inv_d2 = inverse_distance2(r2, k.eta2)
-        sdrho += continuity_term(k.mass, vdotr, f, k.cont_one + ratio_i * inv_rhoj)
+        sdrho += continuity_term(k.mass * (k.cont_one + ratio_i * inv_rhoj), vdotr, f)
         if diffusion:      # rho_a - rho_b = excess_a - excess_b
-            rho_h = hydrostatic_difference(rz, k.hydro_coef, k.hydro_c2, k.hydro_c3, k.hydro_c4)
-            sddt += density_diffusion(k.ddt_coef, ei, ej, inv_rhoj, k.mass, rho_h, f, r2, inv_d2)
+            rho_h = hydrostatic_difference(rz, k.hydro_coef, k.hydro_c2, k.hydro_c3)
+            sdrho += density_diffusion(ddt_coef * k.mass, ei, ej, inv_rhoj, rho_h, f, r2, inv_d2)
         rho_bar = k.rho0 + HALF * (ei + ej)
         c_bar = k.cbar_c0 + k.cbar_local * (ci + b.c[j])
         visc = artificial_viscosity(alpha, k.h, vdotr, inv_d2, c_bar, rho_bar)
@@ -88,7 +87,7 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, diffusion):
         saz -= kk * rz
         vmax = fmax(vmax, inside * approach_rate(vdotr, inv_d2, k.visc_dt_mirror))
         count += inside
-    return sax, say, saz, sdrho, sddt, vmax, count
+    return sax, say, saz, sdrho, vmax, count
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
@@ -105,25 +104,29 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out)
     for i in prange(nf):
         rows = work[numba.get_thread_id()]
         n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
-        sax, say, saz, sdrho, sddt, vmax, walls = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        for r in range(n):
-            rax, ray, raz, rdrho, rddt, rv, _ = _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]],
-                                                                fstart[rows[r, 1]], k, k.alpha, True)
-            bax, bay, baz, bdrho, _, bv, bn = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]],
-                                                              bstart[rows[r, 1]], k, k.alpha_bound, False)
-            sax += np.float64(rax) + np.float64(bax)
-            say += np.float64(ray) + np.float64(bay)
-            saz += np.float64(raz) + np.float64(baz)
-            sdrho += np.float64(rdrho) + np.float64(bdrho)
-            sddt += np.float64(rddt)
+        sax, say, saz, sdrho, vmax, walls = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
+            bax, bay, baz, bdrho, bv, bn = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]], bstart[rows[r, 1]],
+                                                           k, k.alpha_bound, ZERO, False)
+            sax += np.float64(bax)
+            say += np.float64(bay)
+            saz += np.float64(baz)
+            sdrho += np.float64(bdrho)
             walls += np.float64(bn)
-            vmax = fmax(vmax, np.float64(fmax(rv, bv)))
-        if walls > 0.0 and k.ddt_partial > ZERO:
-            sddt = 0.0
+            vmax = fmax(vmax, np.float64(bv))
+        ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
+        for r in range(n):
+            rax, ray, raz, rdrho, rv, _ = _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]],
+                                                          k, k.alpha, ddt_coef, True)
+            sax += np.float64(rax)
+            say += np.float64(ray)
+            saz += np.float64(raz)
+            sdrho += np.float64(rdrho)
+            vmax = fmax(vmax, np.float64(rv))
         out[AX, i] = sax
         out[AY, i] = say
         out[AZ, i] = saz - gravity
-        out[DRHO, i] = sdrho + sddt
+        out[DRHO, i] = sdrho
         out[VISC_DT, i] = vmax
 
 
@@ -158,14 +161,15 @@ def boundary_rates(active, pos, bound, fluid, fstart, g, k, work, drho):
         n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
         xi, yi, zi = bound.x[i], bound.y[i], bound.z[i]
         vxi, vyi, vzi = bound.vx[i], bound.vy[i], bound.vz[i]
-        ratio_i = k.cont_ratio * (k.rho0 + bound.rho_excess[i])   # rho_a / rho_b factor (parity.py)
+        m_one = k.mass * k.cont_one                                  # rho_a / rho_b factor (parity.py)
+        m_ratio = k.mass * k.cont_ratio * (k.rho0 + bound.rho_excess[i])
         sdrho = 0.0
         for r in range(n):
             row_sum = ZERO
             span, hi = candidates(fstart[rows[r, 0]], fstart[rows[r, 1]])
             for j in span:
                 f, vdotr = _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, fluid, j, hi, support2, inv_h, k)[5:]
-                row_sum += continuity_term(k.mass, vdotr, f, k.cont_one + ratio_i * fluid.inv_rho[j])
+                row_sum += continuity_term(m_one + m_ratio * fluid.inv_rho[j], vdotr, f)
             sdrho += np.float64(row_sum)
         drho[i] = sdrho
 

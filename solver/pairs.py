@@ -12,13 +12,13 @@ from .simd import ONE, ZERO, fmax
 
 
 @njit(cache=True, inline="always")
-def continuity_term(m_b, vdotr, f, scale):
-    """m_b v_ab . grad_a W_ab times ``scale`` [kg/(m^3 s)].
+def continuity_term(m_scaled, vdotr, f):
+    """m_b v_ab . grad_a W_ab, or that times rho_a / rho_b [kg/(m^3 s)]: m_scaled = m_b s_ab.
 
-    scale = 1 is Monaghan 1992, eq. 4.3; scale = rho_a / rho_b is DualSPHysics v5.4
+    s_ab = 1 is Monaghan 1992, eq. 4.3; s_ab = rho_a / rho_b is DualSPHysics v5.4
     (JSphCpu.cpp InteractionForcesFluid / InteractionForcesBound); parity.continuity_factors.
     """
-    return m_b * vdotr * f * scale
+    return m_scaled * vdotr * f
 
 
 @njit(cache=True, inline="always")
@@ -42,23 +42,23 @@ def artificial_viscosity(alpha, h, vdotr, inv_d2, c_bar, rho_bar):
 
 
 @njit(cache=True, inline="always")
-def hydrostatic_difference(dz, k1, k2, k3, k4):
+def hydrostatic_difference(dz, k1, k2, k3):
     """Fourtakas hydrostatic density difference rho^H_ab [kg/m^3] as a polynomial in z_ab = dz.
 
     rho0 ((1 + rho0 g z_ab / B)^(1/gamma) - 1) (Fourtakas et al. 2019, eq. 9; DualSPHysics v5.4
-    JSphCpu.cpp InteractionForcesFluid, DDT2 branch) summed as its binomial series to z_ab^4, or
-    its first term rho0 g z_ab / c0^2 (k2 = k3 = k4 = 0); coefficients: parity.hydrostatic_coefficients.
+    JSphCpu.cpp InteractionForcesFluid, DDT2 branch) summed as its binomial series to z_ab^3, or
+    its first term rho0 g z_ab / c0^2 (k2 = k3 = 0); coefficients: parity.hydrostatic_coefficients.
     """
-    return dz * (k1 + dz * (k2 + dz * (k3 + dz * k4)))
+    return dz * (k1 + dz * (k2 + dz * k3))
 
 
 @njit(cache=True, inline="always")
-def density_diffusion(coef, rho_a, rho_b, inv_rho_b, m_b, rho_h, f, r2, inv_d2):
+def density_diffusion(coef_m, rho_a, rho_b, inv_rho_b, rho_h, f, r2, inv_d2):
     """Delta-SPH density diffusion term of particle a from neighbour b [kg/(m^3 s)].
 
     Molteni & Colagrossi 2009 (eq. 12) written as delta h c0 times the Brookshaw Laplacian of
     rho: 2 delta h c0 (rho_a - rho_b) (r_ab . grad_a W_ab) / (r_ab^2 + eta^2) V_b
-    = coef (rho_a - rho_b) F r^2 / (r^2 + eta^2) V_b, with coef = 2 delta h c0 and V_b = m_b / rho_b.
+    = coef_m (rho_a - rho_b) F r^2 / (r^2 + eta^2) / rho_b, with coef_m = 2 delta h c0 m_b.
     The eta^2 in the denominator is DualSPHysics v5.4's (JSphCpu.cpp InteractionForcesFluid:
     ``/(rr2+Eta2)``); it scales the nearest neighbours' term by about 0.97.
 
@@ -66,7 +66,7 @@ def density_diffusion(coef, rho_a, rho_b, inv_rho_b, m_b, rho_h, f, r2, inv_d2):
     (``hydrostatic_difference``); rho_h = 0 gives Molteni-Colagrossi.
     """
     drho = rho_a - rho_b + rho_h
-    return coef * drho * f * r2 * inv_d2 * m_b * inv_rho_b
+    return coef_m * drho * f * r2 * inv_d2 * inv_rho_b
 
 
 @njit(cache=True, inline="always")

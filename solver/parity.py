@@ -15,7 +15,7 @@ from typing import Any
 from .eos import GAMMA
 
 # Terms of the binomial series of the exact Fourtakas hydrostatic part kept (see hydrostatic_coefficients)
-HYDRO_TERMS = 4
+HYDRO_TERMS = 3
 
 
 def binomial_series(exponent: float, terms: int) -> list[float]:
@@ -27,17 +27,18 @@ def binomial_series(exponent: float, terms: int) -> list[float]:
     return out
 
 
-def hydrostatic_coefficients(case: dict[str, Any], b: float) -> tuple[float, float, float, float]:
-    """k_1 .. k_4 [kg/m^(3+n)] of the Fourtakas hydrostatic density difference
-    rho^H_ab = z_ab (k_1 + z_ab (k_2 + z_ab (k_3 + z_ab k_4))), z_ab = z_a - z_b.
+def hydrostatic_coefficients(case: dict[str, Any], b: float) -> tuple[float, float, float]:
+    """k_1 .. k_3 [kg/m^(3+n)] of the Fourtakas hydrostatic density difference
+    rho^H_ab = z_ab (k_1 + z_ab (k_2 + z_ab k_3)), z_ab = z_a - z_b.
 
     ``ddt_hydrostatic: exact`` is Fourtakas et al. 2019 (Comput. Fluids 190, 346), eq. 9, as
     DualSPHysics v5.4 evaluates it (JSphCpu.cpp InteractionForcesFluid, DDT2 branch):
     rho0 ((1 + DDTgz z_ab)^(1/gamma) - 1) with DDTgz = rho0 |g_z| / B (JSph.cpp ConfigConstants).
-    It is summed here as the binomial series in x = DDTgz z_ab to x^4: within the kernel support
-    |x| <= 2h DDTgz = 14 h g / c0^2 (0.007 in the SPHERIC case), and the series is exact to 1e-6
-    relative for |x| <= 0.05, which is as close as DualSPHysics' own float32 pow of 1 + x.
-    ``linear`` keeps the first term, rho0 g z_ab / c0^2 (k_2 = k_3 = k_4 = 0).
+    It is summed here as the binomial series in x = DDTgz z_ab to x^3 (a pow per pair would cost
+    more than the rest of the pair): within the kernel support |x| <= 2h DDTgz = 14 h g / c0^2
+    (0.007 in the SPHERIC case, 0.001 in the Capasso case), where the series is exact to 1e-7
+    relative for |x| <= 0.01 and 2e-6 for |x| <= 0.02, about as close as DualSPHysics' own
+    float32 pow of 1 + x.  ``linear`` keeps the first term, rho0 g z_ab / c0^2 (k_2 = k_3 = 0).
     """
     rho0 = case["rho0"]
     ddtgz = rho0 * case["gravity"] / b
@@ -46,7 +47,7 @@ def hydrostatic_coefficients(case: dict[str, Any], b: float) -> tuple[float, flo
     k = [rho0 * a_n * ddtgz ** (n + 1) for n, a_n in enumerate(a)]
     if case["diffusion"] not in ("fourtakas", "fourtakas_partial"):
         k = [0.0] * HYDRO_TERMS          # molteni and none: no hydrostatic part
-    return k[0], k[1], k[2], k[3]
+    return k[0], k[1], k[2]
 
 
 def ddt_partial(case: dict[str, Any]) -> float:
@@ -96,6 +97,6 @@ def visc_dt_mirror(case: dict[str, Any]) -> float:
 
 def parity_constants(case: dict[str, Any], c0: float, b: float) -> tuple[float, ...]:
     """The parity fields of PairConstants after rho0, in their order there (hydro_coef is k_1)."""
-    _, k2, k3, k4 = hydrostatic_coefficients(case, b)
-    return (k2, k3, k4, ddt_partial(case), *viscosity_cbar(case, c0), *continuity_factors(case),
+    _, k2, k3 = hydrostatic_coefficients(case, b)
+    return (k2, k3, ddt_partial(case), *viscosity_cbar(case, c0), *continuity_factors(case),
             visc_dt_mirror(case))

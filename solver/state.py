@@ -64,9 +64,8 @@ class PairConstants(NamedTuple):
     gravity: float        # [m/s^2], acting in -z
     rho0: float           # reference density [kg/m^3]
     # parity options (solver/parity.py says where each comes from); each picks a formula by 0/1 factors
-    hydro_c2: float       # Fourtakas hydrostatic part, terms in z_ab^2 .. z_ab^4 (0 = linearised)
-    hydro_c3: float       # [kg/m^5], [kg/m^6], [kg/m^7]
-    hydro_c4: float
+    hydro_c2: float       # Fourtakas hydrostatic part, terms in z_ab^2, z_ab^3 (0 = linearised)
+    hydro_c3: float       # [kg/m^5], [kg/m^6]
     ddt_partial: float    # 1 = no diffusion for a fluid particle with a boundary neighbour (DDT type 2), else 0
     cbar_c0: float        # viscosity cbar = cbar_c0 + cbar_local (c_a + c_b) [m/s]: (c0, 0) or (0, 1/2)
     cbar_local: float

@@ -130,8 +130,8 @@ LEGACY = ["visc_cbar=local", "continuity=monaghan", "ddt_hydrostatic=linear", "d
     LEGACY,                                              # the solver's formulas before issue 12 item 5
     ["diffusion=fourtakas_partial", "dt_rule=local"],
     ["diffusion=molteni", "visc_cbar=local"],
-    ["coef_sound=5"],                  # a soft fluid, where the exact and the linear hydrostatic part differ
-    ["coef_sound=5", "ddt_hydrostatic=linear"],
+    ["coef_sound=10"],                 # a soft fluid, where the exact and the linear hydrostatic part differ
+    ["coef_sound=10", "ddt_hydrostatic=linear"],
 ], ids=["dsph", "legacy", "fourtakas_partial", "molteni", "exact_soft", "linear_soft"])
 def test_fluid_rates_match_the_equations_summed_over_all_pairs(options):
     sim = _perturbed(["alpha=0.05", "visco_bound_factor=0.5"] + options)
@@ -152,14 +152,14 @@ def test_hydrostatic_series_is_the_exact_fourtakas_term_and_linear_its_first_ord
     from solver.derived import derive
     from solver.pairs import hydrostatic_difference
     from solver.parity import hydrostatic_coefficients
-    for coef_sound in (20.0, 5.0):                   # |x| = rho0 g 2h / B up to 0.1
+    for coef_sound in (20.0, 10.0):                  # |x| = rho0 g 2h / B up to 0.024
         case = load_case(CASE, [f"coef_sound={coef_sound}"])
         d = derive(case)
         dz = np.linspace(-2 * d.h, 2 * d.h, 41)
         rho0, g = case["rho0"], case["gravity"]
         exact = rho0 * ((1 + rho0 * g * dz / d.b) ** (1 / 7) - 1)
         got = hydrostatic_difference(dz, *hydrostatic_coefficients(case, d.b))
-        assert np.abs(got - exact).max() <= 2e-5 * np.abs(exact).max()
+        assert np.abs(got - exact).max() <= 5e-6 * np.abs(exact).max()
         linear = hydrostatic_difference(dz, *hydrostatic_coefficients({**case, "ddt_hydrostatic": "linear"}, d.b))
         assert linear == pytest.approx(rho0 * g * dz / d.c0**2, rel=1e-12)
         assert np.abs(linear - exact).max() > 1e-3 * np.abs(exact).max()   # the two differ: the test can fail
