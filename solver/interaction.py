@@ -90,6 +90,13 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion):
     return sax, say, saz, sdrho, vmax, count
 
 
+@njit(cache=True, inline="always")
+def _add_row(acc, part):
+    """The float64 running sums (ax, ay, az, drho, visc_dt) plus one row's float32 sums (max for visc_dt)."""
+    return (acc[0] + np.float64(part[0]), acc[1] + np.float64(part[1]), acc[2] + np.float64(part[2]),
+            acc[3] + np.float64(part[3]), fmax(acc[4], np.float64(part[4])))
+
+
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out):
     """Acceleration, density rate and time-step term of every fluid particle into the rows of
@@ -104,25 +111,18 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out)
     for i in prange(nf):
         rows = work[numba.get_thread_id()]
         n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
-        sax, say, saz, sdrho, vmax, walls = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        acc = (0.0, 0.0, 0.0, 0.0, 0.0)
+        walls = 0.0
         for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
-            bax, bay, baz, bdrho, bv, bn = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]], bstart[rows[r, 1]],
-                                                           k, k.alpha_bound, ZERO, False)
-            sax += np.float64(bax)
-            say += np.float64(bay)
-            saz += np.float64(baz)
-            sdrho += np.float64(bdrho)
-            walls += np.float64(bn)
-            vmax = fmax(vmax, np.float64(bv))
+            part = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]], bstart[rows[r, 1]], k, k.alpha_bound,
+                                   ZERO, False)
+            acc = _add_row(acc, part)
+            walls += np.float64(part[5])
         ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
         for r in range(n):
-            rax, ray, raz, rdrho, rv, _ = _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]],
-                                                          k, k.alpha, ddt_coef, True)
-            sax += np.float64(rax)
-            say += np.float64(ray)
-            saz += np.float64(raz)
-            sdrho += np.float64(rdrho)
-            vmax = fmax(vmax, np.float64(rv))
+            acc = _add_row(acc, _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, k.alpha,
+                                                ddt_coef, True))
+        sax, say, saz, sdrho, vmax = acc
         out[AX, i] = sax
         out[AY, i] = say
         out[AZ, i] = saz - gravity
