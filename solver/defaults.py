@@ -115,6 +115,16 @@ PARAMETERS: dict[str, Parameter] = {
                                    minimum=0.0),
 }
 
+# The parity options (visc_cbar, continuity, ddt_hydrostatic, dt_rule; issue 12 item 5) default to
+# DualSPHysics v5.4's choice.  Measured on SPHERIC Test 2 as shipped (dp 0.047 m, DBC, 0-6 s, 2
+# threads, commit 74f3981), all four at DualSPHysics' choice against all four at the solver's old
+# formulas (integ a0d30d2): W* at H1-H4 0.688 / 0.481 / 0.460 / 0.631 against 0.678 / 0.488 /
+# 0.458 / 0.628, the same arrivals (H3 / H2 / H1 0.271 / 0.431 / 1.19 s), W* at P1-P4 0.391 /
+# 0.429 / 0.453 / 0.433 against 0.396 / 0.442 / 0.468 / 0.458 (DBC face pressures correlate with
+# nothing either way: r -0.13..0.24), 16,286 steps against 16,629.  No level is measurably worse,
+# so DualSPHysics' choices stay the defaults.  The options were measured together, not one by one.
+# `diffusion` stays `fourtakas` (DDT type 3), the reference run's choice (issue 7).
+
 # Automatic dt_min (dt_min = 0): this fraction of the sound-speed step cfl * h / c0.  The viscous
 # part of the CFL step cannot fall below about h / (6 c0) while particle speeds stay below c0, and
 # the force part falls 100-fold only for accelerations of ~1e4 c0^2 / h (about 1e8 m/s^2 in the
