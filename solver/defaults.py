@@ -46,7 +46,25 @@ PARAMETERS: dict[str, Parameter] = {
     "visco_bound_factor": Parameter(1.0, float, "multiplier of alpha between fluid and boundary [-] "
                                     "([DSPH] ViscoBoundFactor)", minimum=0.0),
     "diffusion": Parameter("fourtakas", str, "density diffusion: molteni [MC09], fourtakas [FOU19] (hydrostatic "
-                           "part removed) or none", choices=("fourtakas", "molteni", "none")),
+                           "part removed; every fluid particle: [DSPH] DensityDT 3, 'Fourtakas full'), "
+                           "fourtakas_partial (the same, but none for a fluid particle with a boundary particle "
+                           "within 2h: [DSPH] DensityDT 2) or none; the default is the reference run's DDT 3 "
+                           "(issue 7)", choices=("fourtakas", "fourtakas_partial", "molteni", "none")),
+    "ddt_hydrostatic": Parameter("exact", str, "hydrostatic part of the Fourtakas term: exact, "
+                                 "rho0 ((1 + rho0 g z_ab / B)^(1/gamma) - 1) ([FOU19] eq. 9, as [DSPH] "
+                                 "JSphCpu.cpp evaluates it), or linear, its first term rho0 g z_ab / c0^2",
+                                 choices=("exact", "linear")),
+    "visc_cbar": Parameter("c0", str, "sound speed cbar_ab of the artificial viscosity: c0 ([DSPH] "
+                           "JSphCpu.cpp InteractionForcesFluid) or local, (c_a + c_b) / 2 ([MON])",
+                           choices=("c0", "local")),
+    "continuity": Parameter("dsph", str, "continuity sum of fluid and DBC particles: dsph, "
+                            "sum_b m_b v_ab . grad W_ab rho_a / rho_b ([DSPH] JSphCpu.cpp "
+                            "InteractionForcesFluid / InteractionForcesBound), or monaghan, without "
+                            "rho_a / rho_b ([MON] eq. 4.3)", choices=("dsph", "monaghan")),
+    "dt_rule": Parameter("dsph", str, "inputs of the CFL time step: dsph, max(c0, 10 v_max), |dv/dt| without "
+                         "gravity and the largest signed v_ab . r_ab / (r^2 + eta^2) ([DSPH] "
+                         "JSphCpu::DtVariable), or local, the largest local sound speed, |dv/dt| with gravity "
+                         "and the largest |v_ab . r_ab| / (r^2 + eta^2)", choices=("dsph", "local")),
     "delta": Parameter(0.1, float, "density diffusion coefficient [-] ([DSPH] DensityDT value)",
                        minimum=0.0, maximum=1.0),
     "coef_sound": Parameter(20.0, float, "c0 = coef_sound * sqrt(g h_swl) [-] ([DSPH] CoefSound)", above=0.0),
@@ -96,6 +114,16 @@ PARAMETERS: dict[str, Parameter] = {
                                    "a whole multiple of output_interval (snapshots are taken at sample times)",
                                    minimum=0.0),
 }
+
+# The parity options (visc_cbar, continuity, ddt_hydrostatic, dt_rule; issue 12 item 5) default to
+# DualSPHysics v5.4's choice.  Measured on SPHERIC Test 2 as shipped (dp 0.047 m, DBC, 0-6 s, 2
+# threads, commit 74f3981), all four at DualSPHysics' choice against all four at the solver's old
+# formulas (integ a0d30d2): W* at H1-H4 0.688 / 0.481 / 0.460 / 0.631 against 0.678 / 0.488 /
+# 0.458 / 0.628, the same arrivals (H3 / H2 / H1 0.271 / 0.431 / 1.19 s), W* at P1-P4 0.391 /
+# 0.429 / 0.453 / 0.433 against 0.396 / 0.442 / 0.468 / 0.458 (DBC face pressures correlate with
+# nothing either way: r -0.13..0.24), 16,286 steps against 16,629.  No level is measurably worse,
+# so DualSPHysics' choices stay the defaults.  The options were measured together, not one by one.
+# `diffusion` stays `fourtakas` (DDT type 3), the reference run's choice (issue 7).
 
 # Automatic dt_min (dt_min = 0): this fraction of the sound-speed step cfl * h / c0.  The viscous
 # part of the CFL step cannot fall below about h / (6 c0) while particle speeds stay below c0, and
