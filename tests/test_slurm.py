@@ -174,7 +174,9 @@ def test_scancel_of_a_running_job_resumes_from_its_checkpoint(tmp_path):
     try:
         job, run_log = _running_run_job(tmp_path / "logs", time.time() + 300)
         subprocess.run(["scancel", job], check=True)
-        rc = proc.wait(timeout=420)
+        # idle: about 2 min in all; on a machine shared with other work Numba's threads slow the
+        # retried run many times over (7 min for a 25 s run was seen), so allow for that
+        rc = proc.wait(timeout=1200)
     finally:
         if proc.poll() is None:        # a background Snakemake ignores SIGINT: SIGTERM stops it
             proc.send_signal(signal.SIGTERM)
