@@ -40,8 +40,8 @@ def kernel_sums(px, py, pz, fluid, fstart, g, k, rows_work, out_mass, out_vol, o
         rows = rows_work[numba.get_thread_id()]
         n = neighbour_rows(px[q], py[q], pz[q], g, rows)
         for r in range(n):
-            # signed range on purpose: float64 sums whose order must not depend on where the
-            # arrays sit in memory (a resumed run must reproduce an uninterrupted one bitwise)
+            # a plain signed range: sampling is 0.1 % of a run, so the unsigned row_range of the
+            # pair loops (which avoids gathers) buys nothing here
             for j in range(fstart[rows[r, 0]], fstart[rows[r, 1]]):
                 rx = px[q] - fluid.x[j]
                 ry = py[q] - fluid.y[j]

@@ -59,11 +59,11 @@ def aligned_rows(n: int) -> np.ndarray:
     """A zeroed float32 array of SINGLE_ROWS rows for n particles plus LANES spare columns, each
     row starting on a 64-byte boundary.
 
-    The vectorised loops' lanes then meet the same addresses in every process: an array from
-    NumPy's allocator is only 16-byte aligned, with an offset that differs from run to run, and
-    where LLVM peels iterations to reach an aligned load the order of the float32 sums, and so
-    their round-off, followed that offset (a resumed run differed from an uninterrupted one by
-    1e-11 m in a water level).
+    An array from NumPy's allocator is only 16-byte aligned, with an offset that differs from run
+    to run; aligned rows keep the vector loads' placement the same in every process. This was
+    added to cure a 1e-11 m difference between a resumed and an uninterrupted run, and did not:
+    that difference came from Numba's freshly compiled code against its cached copy
+    (docs/performance.md, "Reproducibility"). It is kept as harmless, not as a fix.
     """
     per_row = ALIGN_BYTES // 4
     cols = -(-(n + LANES) // per_row) * per_row
