@@ -151,6 +151,9 @@ def validate_case(case: dict[str, Any], source: str = "case") -> None:
         if case["output_interval"] > case["t_end"]:
             problems.append(f"output_interval={case['output_interval']} must not exceed t_end={case['t_end']}")
         problems += snapshot_interval_problems(case["snapshot_interval"], case["output_interval"])
+        if case["mdbc_no_penetration"] and case["mdbc_slip"] == "vel0":
+            problems.append("mdbc_no_penetration=True: needs mdbc_slip 'noslip' or 'freeslip' (the correction is "
+                            "part of mDBC2); mdbc_slip is 'vel0'")
         if case["rho_min"] >= case["rho_max"]:
             problems.append(f"rho_min={case['rho_min']} must be below rho_max={case['rho_max']}")
         elif not case["rho_min"] < case["rho0"] < case["rho_max"]:

@@ -50,7 +50,7 @@ from .case import whole_multiple
 from .defaults import CHECKPOINT_KEEP, RESUME_EXTEND_KEYS, RESUME_FREE_KEYS
 from .write_errors import WriteError
 
-FORMAT = 1
+FORMAT = 2      # 2: the boundary state has the mDBC2 rows (state.TVX .. state.ON)
 _NAME = re.compile(r"^ckpt-(\d{10})\.json$")
 SCALARS = ("nf", "t", "steps", "dt", "dt_cfl", "excluded", "excluded_domain", "excluded_density",
            "wall_time", "restarts")

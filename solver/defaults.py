@@ -78,6 +78,14 @@ PARAMETERS: dict[str, Parameter] = {
     "mdbc_corrector": Parameter(False, bool, "recompute the mDBC boundary densities in the symplectic corrector too; "
                                 "false = once per step, in the predictor, and the corrector reuses them: DualSPHysics' "
                                 "default ([DSPH] JSphCpuSingle::Interaction_Forces, MdbcCorrector = false)"),
+    "mdbc_slip": Parameter("vel0", str, "velocity of mDBC boundary particles: vel0, the wall's own (mDBC, "
+                           "[DSPH] SlipMode 1 'DBC vel=0'), or mDBC2 ([DSPH] v5.4 SlipMode 2 / 3: dry particles "
+                           "switched off, pressure cloning, the fluid's viscosity sees the tangential part of "
+                           "2 v_wall - v_ghost) with noslip, or of v_ghost with freeslip; solver/mdbc.py",
+                           choices=("vel0", "noslip", "freeslip")),
+    "mdbc_no_penetration": Parameter(False, bool, "mDBC2's no-penetration correction of fluid particles moving "
+                                     "into the first boundary layer ([DSPH] v5.4 MDBC2_NoPen); needs mdbc_slip "
+                                     "noslip or freeslip"),
     "rho0": Parameter(1000.0, float, "reference density of water [kg/m^3]", above=0.0),
     "gravity": Parameter(9.81, float, "gravitational acceleration, acting along -z [m/s^2]", minimum=0.0),
     "rho_min": Parameter(700.0, float, "fluid density below which a particle is excluded [kg/m^3] "

@@ -5,8 +5,9 @@ Comp. Part. Mech. 9, 867, eqs. 21-23:
   predictor  r^{n+1/2} = r^n + dt/2 v^n,  v^{n+1/2} = v^n + dt/2 F^n,  rho^{n+1/2} = rho^n + dt/2 D^n
   corrector  v^{n+1} = v^n + dt F^{n+1/2},  r^{n+1} = r^n + dt/2 (v^n + v^{n+1}),
              rho^{n+1} = rho^n (2 - eps)/(2 + eps), eps = -(D^{n+1/2}/rho^{n+1/2}) dt
-Boundary densities follow the same density update and are kept >= rho0, as DualSPHysics does to
-keep walls from attracting fluid.
+DBC boundary densities follow the same density update and are kept >= rho0, as DualSPHysics does
+to keep walls from attracting fluid; mDBC densities come from the ghost nodes (solver/mdbc.py) and
+are held over the step (DualSPHysics v5.4 ComputeSymplecticPre / Corr hold mDBC2 densities so).
 
 State rows are named in solver/state.py; the fluid's rows SAVED.. hold the state at t^n.
 """
@@ -56,19 +57,34 @@ def correct_fluid(n, s, ax, ay, az, drho, dt):
 
 
 @njit(cache=True, parallel=True)
-def predict_boundary(n, s, drho, dt, rho0):
-    """Half-step density update of boundary particles, saving rho^n in row RHO_N."""
+def predict_boundary(n, s, mode, drho, dt, rho0):
+    """Half-step density update of the DBC particles (mode 0), saving rho^n in row RHO_N."""
     for i in prange(n):
         s[RHO_N, i] = s[RHO, i]
-        s[RHO, i] = max(rho0, s[RHO, i] + 0.5 * dt * drho[i])
+        if mode[i] == 0:
+            s[RHO, i] = max(rho0, s[RHO, i] + 0.5 * dt * drho[i])
 
 
 @njit(cache=True, parallel=True)
-def correct_boundary(n, s, drho, dt, rho0):
-    """Full-step density update of boundary particles (symplectic density rule)."""
+def correct_boundary(n, s, mode, drho, dt, rho0):
+    """Full-step density update of the DBC particles (mode 0; symplectic density rule)."""
     for i in prange(n):
-        eps = -drho[i] / s[RHO, i] * dt
-        s[RHO, i] = max(rho0, s[RHO_N, i] * (2.0 - eps) / (2.0 + eps))
+        if mode[i] == 0:
+            eps = -drho[i] / s[RHO, i] * dt
+            s[RHO, i] = max(rho0, s[RHO_N, i] * (2.0 - eps) / (2.0 + eps))
+
+
+@njit(cache=True, parallel=True)
+def apply_no_penetration(n, s, corr, dt):
+    """After ``correct_fluid``: a particle with a no-penetration correction (corr[3] > 0, from
+    mdbc.no_penetration_velocities) gets v^{n+1} = v^n + corr and r^{n+1} = r^n + dt v^{n+1}
+    instead (DualSPHysics v5.4 JSphCpu::ComputeSymplecticCorr, MDBC2_NoPen)."""
+    for i in prange(n):
+        if corr[3, i] > 0.0:
+            for k in range(3):
+                v = s[SAVED + VX + k, i] + corr[k, i]
+                s[VX + k, i] = v
+                s[X + k, i] = s[SAVED + X + k, i] + dt * v
 
 
 def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: float, lift: float) -> None:
@@ -80,6 +96,13 @@ def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: f
     mask = gate[:n] == 1
     s[Z, :n][mask] = s[Z0, :n][mask] + rise
     s[VZ, :n][mask] = speed
+
+
+def gate_acceleration(gate: dict | None, t: float) -> float:
+    """The gate's upward acceleration at time t [m/s^2]: its own while it rises, 0 once lifted (or no gate)."""
+    if gate is None or 0.5 * gate["acceleration"] * t * t >= gate["lift"]:
+        return 0.0
+    return float(gate["acceleration"])
 
 
 def variable_dt(h: float, cfl: float, ax: np.ndarray, ay: np.ndarray, az: np.ndarray,

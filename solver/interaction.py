@@ -49,7 +49,7 @@ def _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k):
 
 
 @njit(cache=True, inline="always")
-def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion):
+def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall):
     """The sums (ax, ay, az, drho, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
     within 2h; count is the number of neighbours.
 
@@ -58,8 +58,11 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion):
     Branch-free, so that the compiler runs it on several candidates at once (SIMD): a candidate
     outside the support gets inside = 0 and adds exactly nothing (the Wendland factor is also zero
     there); the pair with itself (r = 0) is excluded the same way.  ``diffusion`` (a compile-time
-    constant) adds the delta-SPH term with coefficient ``ddt_coef``: fluid-fluid pairs only.  The
-    parity options (parity.py) enter as 0/1 factors of k.
+    constant) adds the delta-SPH term with coefficient ``ddt_coef``: fluid-fluid pairs only.  With
+    ``wall`` (a compile-time constant: the neighbours are boundary particles) the viscosity and the
+    time-step term see b's viscous velocity b.tv*, the continuity term b's velocity (DualSPHysics
+    v5.4 mDBC2, JSphCpu.cpp InteractionForcesFluid: tangenvel and motionvel; without mDBC2 both
+    are the wall's velocity).  The parity options (parity.py) enter as 0/1 factors of k.
     """
     support2 = FOUR * k.h * k.h
     inv_h = ONE / k.h
@@ -78,6 +81,8 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion):
         if diffusion:      # rho_a - rho_b = excess_a - excess_b
             rho_h = hydrostatic_difference(rz, k.hydro_coef, k.hydro_c2, k.hydro_c3)
             sdrho += density_diffusion(ddt_coef * k.mass, ei, ej, inv_rhoj, rho_h, f, r2, inv_d2)
+        if wall:
+            vdotr = (vxi - b.tvx[j]) * rx + (vyi - b.tvy[j]) * ry + (vzi - b.tvz[j]) * rz
         rho_bar = k.rho0 + HALF * (ei + ej)
         c_bar = k.cbar_c0 + k.cbar_local * (ci + b.c[j])
         visc = artificial_viscosity(alpha, k.h, vdotr, inv_d2, c_bar, rho_bar)
@@ -115,13 +120,13 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out)
         walls = 0.0
         for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
             part = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]], bstart[rows[r, 1]], k, k.alpha_bound,
-                                   ZERO, False)
+                                   ZERO, False, True)
             acc = _add_row(acc, part)
             walls += np.float64(part[5])
         ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
         for r in range(n):
             acc = _add_row(acc, _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, k.alpha,
-                                                ddt_coef, True))
+                                                ddt_coef, True, False))
         sax, say, saz, sdrho, vmax = acc
         out[AX, i] = sax
         out[AY, i] = say

@@ -11,6 +11,13 @@
 - Pressure at a point: Shepard-normalised SPH interpolation over fluid particles,
   p(x) = sum_b p_b V_b W / sum_b V_b W (Shepard 1968), 0 when the Shepard sum is below
   defaults.PROBE_MIN_SHEPARD (no fluid at the probe).
+- Wall pressure at a probe (``wall_pressure``): the pressure of the wall itself at the probe's
+  point on its face, p = sum_b p_b W(x_b - x_face) / sum_b W over the boundary particles of the
+  first layer (ghost offset below WALL_LAYER_FACTOR dp) within 2h whose normal lies within
+  WALL_NORMAL_COS of the face's.  mDBC and mDBC2 give these particles the fluid's pressure
+  (mDBC2's pressure cloning adds the hydrostatic step to their depth), so this reads the load on
+  the wall rather than the fluid in front of it; under DBC it reads the DBC particles' own
+  pressure.  NaN for a probe with no such particle (one given without a face normal).
 - Force on a body: the sum over its boundary particles of the pressure and viscous forces that the
   fluid exerts, F = sum_b sum_a m_a m_b ((p_a + p_b)/(rho_a rho_b) + Pi_ab) grad_a W_ab (the
   reaction of the momentum equation's boundary term).
@@ -96,6 +103,42 @@ def boundary_forces(nb, bound, bbody, fluid, fstart, g, k, rows_work, out):
         out[0, i] = sx
         out[1, i] = sy
         out[2, i] = sz
+
+
+# wall_pressures: the first boundary layer has |x_g - x_b| = dp (its centre lies dp/2 behind the
+# modelled surface); the second 3 dp.  Boundary particles whose unit normal is within about 30
+# degrees of the probe face's normal count (edge particles, with diagonal normals, do not).
+WALL_LAYER_FACTOR = 1.75
+WALL_NORMAL_COS = 0.85
+
+
+@njit(cache=True, parallel=True)
+def wall_pressures(px, py, pz, nx, ny, nz, bound, gox, goy, goz, bstart, g, k, layer, rows_work, out):
+    """Kernel-weighted mean pressure [Pa] of the first-layer boundary particles facing along
+    (nx, ny, nz) within 2h of each face point (px, py, pz); NaN where there are none (module
+    docstring).  layer: the largest ghost offset of the first layer [m]."""
+    h = k.h
+    support2 = 4.0 * h * h
+    for q in prange(px.shape[0]):
+        sw = 0.0
+        spw = 0.0
+        rows = rows_work[numba.get_thread_id()]
+        n = neighbour_rows(px[q], py[q], pz[q], g, rows)
+        for r in range(n):
+            for j in range(bstart[rows[r, 0]], bstart[rows[r, 1]]):
+                rx = px[q] - bound.x[j]
+                ry = py[q] - bound.y[j]
+                rz = pz[q] - bound.z[j]
+                r2 = rx * rx + ry * ry + rz * rz
+                dist = math.sqrt(gox[j] * gox[j] + goy[j] * goy[j] + goz[j] * goz[j])
+                if r2 >= support2 or dist >= layer:
+                    continue
+                if (gox[j] * nx[q] + goy[j] * ny[q] + goz[j] * nz[q]) < WALL_NORMAL_COS * dist:
+                    continue
+                w = wendland_w(math.sqrt(r2) / h, k.a_d)
+                sw += w
+                spw += bound.p[j] * w
+        out[q] = spw / sw if sw > 0.0 else np.nan
 
 
 def free_surface_levels(mass_profile: np.ndarray, z: np.ndarray, threshold: float) -> np.ndarray:

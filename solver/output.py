@@ -23,6 +23,8 @@ VARIABLES = {
     # name: (dims, units, long_name)
     "water_level": (("time", "gauge"), "m", "free-surface height above the tank floor (MeasureTool mass rule)"),
     "pressure": (("time", "probe"), "Pa", "gauge pressure, Shepard-normalised SPH interpolation"),
+    "wall_pressure": (("time", "probe"), "Pa", "gauge pressure of the first wall layer at the probe's face "
+                      "point, kernel-weighted over the boundary particles facing along its normal"),
     "force": (("time", "component"), "N", "total force of the fluid on the bodies"),
     "dt": (("time",), "s", "variable CFL time step of the last step before the sample"),
     "fluid_mass": (("time",), "kg", "mass of the fluid particles still in the simulation"),

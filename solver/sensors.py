@@ -20,6 +20,7 @@ class Sensors:
     probe_names: list[str]
     probe_face: np.ndarray      # (np, 3) point on the face as given by the case [m]
     probe_pos: np.ndarray       # (np, 3) sampled point: face point + offset * normal [m]
+    probe_normal: np.ndarray    # (np, 3) the face's outward unit normal (0 for a probe given without one)
     probe_offset: float         # distance in front of the face [m]
 
 
@@ -44,11 +45,12 @@ def place_sensors(case: dict[str, Any], h: float) -> Sensors:
     dz = case["gauge_spacing"] * case["dp"]
     gauge_z = np.arange(0.0, case["tank"]["height"] + 0.5 * dz, dz)
     offset = case["probe_offset"] * h
-    faces, positions = [], []
+    faces, positions, normals = [], [], []
     for probe in case["probes"]:
         point, normal = face_point(case, probe)
         faces.append(point)
         positions.append(point + offset * normal)
+        normals.append(normal)
     return Sensors(
         gauge_names=[g["name"] for g in case["gauges"]],
         gauge_xy=np.array([[g["x"], g["y"]] for g in case["gauges"]], float).reshape(-1, 2),
@@ -56,5 +58,6 @@ def place_sensors(case: dict[str, Any], h: float) -> Sensors:
         probe_names=[p["name"] for p in case["probes"]],
         probe_face=np.array(faces, float).reshape(-1, 3),
         probe_pos=np.array(positions, float).reshape(-1, 3),
+        probe_normal=np.array(normals, float).reshape(-1, 3),
         probe_offset=offset,
     )

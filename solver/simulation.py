@@ -16,13 +16,13 @@ from .derived import Derived, derive
 from .geometry import build_particles, geometry_attributes
 from .interaction import active_boundary, boundary_rates, count_pairs, fluid_rates, row_work
 from .kernel import alpha_d
-from .mdbc import DET_MIN, mdbc_density, mdbc_work
+from .mdbc import DET_MIN, FREESLIP, NOSLIP, mdbc2_state, mdbc_density, mdbc_work, no_penetration_velocities
 from .output import build_dataset, run_attributes
 from .parity import hydrostatic_coefficients, parity_constants
 from .sensors import place_sensors
-from .single import aligned_rows, fill_single, single_constants, single_view
-from .state import (AX, AY, AZ, BODY, BOUND_ROWS, C, DRHO, EOS_ROWS, FLUID_ROWS, GATE, GX, GY, GZ, MODE, RATE_ROWS,
-                    RHO, VISC_DT, VX, VZ, X, Y, Z, Z0, PairConstants, particles)
+from .single import BOUNDARY_SINGLE_ROWS, aligned_rows, fill_single, fill_viscous_rows, single_constants, single_view
+from .state import (AX, AY, AZ, BODY, BOUND_ROWS, C, DRHO, EOS_ROWS, FLUID_ROWS, GATE, GX, GY, GZ, MODE, ON,
+                    RATE_ROWS, RHO, TVX, VISC_DT, VX, VZ, X, Y, Z, Z0, PairConstants, particles)
 
 # where the wall time of a step goes (bench reports the shares)
 PHASES = ("sort", "boundary_state", "fluid_loop", "boundary_loop", "integration", "sampling")
@@ -77,9 +77,12 @@ class Simulation:
         self.bs[RHO] = parts.bound_rho
         self.bs[Z0] = parts.bound_pos[:, 2]
         self.bs[GX:GZ + 1] = parts.bound_ghost.T
+        self.bs[ON] = 1.0
         self.bi = np.zeros((3, self.nb), np.int64)
         self.bi[BODY], self.bi[GATE], self.bi[MODE] = parts.bound_body, parts.bound_gate, parts.bound_mode
         self.has_mdbc = bool(np.any(parts.bound_mode == MDBC))
+        self.mdbc2 = self.has_mdbc and self.case["mdbc_slip"] != "vel0"     # solver/mdbc.py: mDBC2
+        self.no_penetration = self.mdbc2 and self.case["mdbc_no_penetration"]
         self.bound_moves = bool(np.any(parts.bound_gate == 1))   # else the boundary is sorted once
         self._bound_sorted = False
         self._mdbc_work = mdbc_work()
@@ -96,7 +99,8 @@ class Simulation:
         self.fpc = np.zeros((EOS_ROWS, self.nf))   # rows state.P, state.C, state.INV_RHO
         self.bpc = np.zeros((EOS_ROWS, self.nb))
         self.f32 = aligned_rows(self.nf)   # float32 copies for the pair loops
-        self.b32 = aligned_rows(self.nb)
+        self.b32 = aligned_rows(self.nb, BOUNDARY_SINGLE_ROWS)
+        self._nopen = np.zeros((4, self.nf)) if self.no_penetration else None
 
     def _make_grid(self) -> cells.Grid:
         """Cells of side 2h over every place a particle may legitimately be (gate fully lifted)."""
@@ -166,13 +170,24 @@ class Simulation:
         eos.pressure_and_sound_speed(self.fs[RHO], self.nf, c["rho0"], d.b, d.c0, *self.fpc)
         fill_single(self.fs, self.fpc, self.nf, self.centre, c["rho0"], self.f32)
         if mdbc and self.has_mdbc:     # (after the fluid's EOS rows: it reads the fluid's 1/rho)
-            bs = self.bs
-            mdbc_density(self.nb, self._bound(), bs[GX], bs[GY], bs[GZ], self.bi[MODE], single_view(self.f32),
-                         self.fcells.start, self.grid_args, self.pair_constants32, self.centre, DET_MIN,
-                         self._mdbc_work, self._rows, self._near)
+            self._mdbc_state()
         eos.pressure_and_sound_speed(self.bs[RHO], self.nb, c["rho0"], d.b, d.c0, *self.bpc)
         fill_single(self.bs, self.bpc, self.nb, self.centre, c["rho0"], self.b32)
+        fill_viscous_rows(self.bs, self.bi[MODE], self.nb, self.mdbc2, TVX, ON, MDBC, self.b32)
         self._clock("boundary_state", t0)
+
+    def _mdbc_state(self) -> None:
+        """mDBC (or mDBC2) boundary densities, and for mDBC2 the on flags and viscous velocities."""
+        bs, c = self.bs, self.case
+        args = (single_view(self.f32), self.fcells.start, self.grid_args, self.pair_constants32, self.centre, DET_MIN)
+        if self.mdbc2:
+            slip = NOSLIP if c["mdbc_slip"] == "noslip" else FREESLIP
+            mdbc2_state(self.nb, self._bound(), bs, self.bi[MODE], *args, c["dp"], self.d.c0, c["gravity"],
+                        self.bi[GATE], integrator.gate_acceleration(c["gate"], self.t), slip, self._mdbc_work,
+                        self._rows, self._near)
+        else:
+            mdbc_density(self.nb, self._bound(), bs[GX], bs[GY], bs[GZ], self.bi[MODE], *args,
+                         self._mdbc_work, self._rows, self._near)
 
     def _rates(self, corrector: bool = False) -> None:
         """Boundary state, then the fluid and boundary pair loops at the current state.
@@ -203,6 +218,14 @@ class Simulation:
         guards.check_time_step(self, dt)
         return dt
 
+    def _no_penetration_corrections(self) -> np.ndarray:
+        """mDBC2's no-penetration velocity corrections at the corrector's state t^{n+1/2}
+        (mdbc.no_penetration_velocities), rows 0-2 [m/s] and 3 (count)."""
+        corr = self._nopen[:, : self.nf]
+        no_penetration_velocities(self.nf, self.fs, self.bs, self.bi[MODE], self.bcells.start, self.grid_args,
+                                  self.case["dp"], self._rows, corr)
+        return corr
+
     def _move_gate(self, t: float) -> None:
         gate = self.case["gate"]
         if gate is not None:
@@ -218,15 +241,18 @@ class Simulation:
         dt = min(self.dt_cfl, dt_limit)
         r = self.rates
         integrator.predict_fluid(self.nf, self.fs, r[AX], r[AY], r[AZ], r[DRHO], dt)
-        integrator.predict_boundary(self.nb, self.bs, self.brates, dt, rho0)
+        integrator.predict_boundary(self.nb, self.bs, self.bi[MODE], self.brates, dt, rho0)
         self._move_gate(self.t + 0.5 * dt)
         guards.check_finite(self, "predictor")
         self._clock("integration", t0)
         self._sort()
         self._rates(corrector=True)
         t0 = time.perf_counter()
+        corr = self._no_penetration_corrections() if self.no_penetration else None
         integrator.correct_fluid(self.nf, self.fs, r[AX], r[AY], r[AZ], r[DRHO], dt)
-        integrator.correct_boundary(self.nb, self.bs, self.brates, dt, rho0)
+        if corr is not None:
+            integrator.apply_no_penetration(self.nf, self.fs, corr, dt)
+        integrator.correct_boundary(self.nb, self.bs, self.bi[MODE], self.brates, dt, rho0)
         self.t += dt
         self._move_gate(self.t)
         self.dt = dt
@@ -250,9 +276,11 @@ class Simulation:
         levels = measure.free_surface_levels(sm[: ng * nz].reshape(ng, nz), s.gauge_z,
                                              c["gauge_mass_limit"] * c["rho0"])
         pressure = measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], PROBE_MIN_SHEPARD)
+        wall_pressure = self._wall_pressures()
         v = self.fs[VX:VZ + 1, : self.nf]
         self._clock("sampling", t0)
-        return {"time": self.t, "water_level": levels, "pressure": pressure, "force": self._body_force(),
+        return {"time": self.t, "water_level": levels, "pressure": pressure, "wall_pressure": wall_pressure,
+                "force": self._body_force(),
                 "dt": self.dt_cfl, "fluid_mass": self.nf * d.mass, "kinetic_energy": 0.5 * d.mass * float(np.sum(v * v)),
                 "excluded": self.excluded}
 
@@ -262,6 +290,18 @@ class Simulation:
         measure.kernel_sums(pts[0], pts[1], pts[2], self._fluid(), self.fcells.start, self.grid_args,
                             self.pair_constants, self._rows, out[0], out[1], out[2])
         return out[0], out[1], out[2]
+
+    def _wall_pressures(self) -> np.ndarray:
+        """Pressure of the first wall layer at each probe's face point [Pa] (measure.wall_pressures)."""
+        s = self.sensors
+        out = np.zeros(len(s.probe_face))
+        if len(out):
+            face, normal = np.ascontiguousarray(s.probe_face.T), np.ascontiguousarray(s.probe_normal.T)
+            bs = self.bs
+            measure.wall_pressures(face[0], face[1], face[2], normal[0], normal[1], normal[2], self._bound(),
+                                   bs[GX], bs[GY], bs[GZ], self.bcells.start, self.grid_args, self.pair_constants,
+                                   measure.WALL_LAYER_FACTOR * self.case["dp"], self._rows, out)
+        return out
 
     def _body_force(self) -> np.ndarray:
         if not self.case["bodies"]:

@@ -29,15 +29,23 @@ from .state import C, INV_RHO, P, RHO, VX, VY, VZ, X, Y, Z, PairConstants
 # so that the pair loops may read whole vectors past the end of a candidate range (padded_end)
 LANES = 8
 
-# rows of the float32 copy
+# rows of the float32 copy; the boundary's copy has three more, the velocity its fluid neighbours'
+# viscosity sees (STVX..: the wall's own, or its mDBC2 tangential velocity, solver/mdbc.py)
 SX, SY, SZ, SVX, SVY, SVZ, SRHO_EXCESS, SP, SC, SINV_RHO = range(10)
 SINGLE_ROWS = 10
+STVX, STVY, STVZ = 10, 11, 12
+BOUNDARY_SINGLE_ROWS = 13
+# float32 x of an mDBC2 boundary particle that is switched off: farther from every particle than
+# any kernel support, so it adds exactly nothing to any pair sum (mdbc.py), yet finite, so that
+# the masked pair terms stay 0 rather than 0 * inf [m]
+PARKED_X = 1.0e18
 
 
 class SingleParticles(NamedTuple):
     """One particle set as the pair loops read it, float32, in cell order: position relative to
     the grid centre [m], velocity [m/s], density excess rho - rho0 [kg/m^3], pressure [Pa], sound
-    speed [m/s], 1/rho [m^3/kg]."""
+    speed [m/s], 1/rho [m^3/kg], and the velocity a fluid neighbour's viscosity sees [m/s] (the
+    velocity itself, except for mDBC2 boundary particles)."""
 
     x: np.ndarray
     y: np.ndarray
@@ -49,14 +57,17 @@ class SingleParticles(NamedTuple):
     p: np.ndarray
     c: np.ndarray
     inv_rho: np.ndarray
+    tvx: np.ndarray
+    tvy: np.ndarray
+    tvz: np.ndarray
 
 
 # bytes of alignment of every row of the copies (one AVX-512 vector, a cache line)
 ALIGN_BYTES = 64
 
 
-def aligned_rows(n: int) -> np.ndarray:
-    """A zeroed float32 array of SINGLE_ROWS rows for n particles plus LANES spare columns, each
+def aligned_rows(n: int, rows: int = SINGLE_ROWS) -> np.ndarray:
+    """A zeroed float32 array of ``rows`` rows for n particles plus LANES spare columns, each
     row starting on a 64-byte boundary.
 
     An array from NumPy's allocator is only 16-byte aligned, with an offset that differs from run
@@ -67,9 +78,9 @@ def aligned_rows(n: int) -> np.ndarray:
     """
     per_row = ALIGN_BYTES // 4
     cols = -(-(n + LANES) // per_row) * per_row
-    raw = np.zeros(SINGLE_ROWS * cols + per_row, np.float32)
+    raw = np.zeros(rows * cols + per_row, np.float32)
     start = (-raw.ctypes.data % ALIGN_BYTES) // 4
-    return raw[start:start + SINGLE_ROWS * cols].reshape(SINGLE_ROWS, cols)
+    return raw[start:start + rows * cols].reshape(rows, cols)
 
 
 def single_constants(k: PairConstants) -> PairConstants:
@@ -94,9 +105,29 @@ def fill_single(state, eos_rows, n, centre, rho0, out):
         out[SINV_RHO, i] = eos_rows[INV_RHO, i]
 
 
+@njit(cache=True, parallel=True)
+def fill_viscous_rows(state, mode, n, mdbc2, tv_rows, on_row, mdbc, out):
+    """The boundary copy's rows STVX.. and the switched-off mDBC2 particles (after ``fill_single``).
+
+    Without mDBC2 every particle's viscous velocity is its own (the wall's) velocity.  With it
+    (``mdbc2``), an mDBC particle (mode == mdbc) takes the state rows ``tv_rows``..+2, and one
+    whose state row ``on_row`` is 0 is parked at PARKED_X: DualSPHysics v5.4 gives it mass 0
+    (JSphCpu.cpp InteractionForcesFluid, BMODE_MDBC2OFF), which removes it from every fluid sum.
+    """
+    for i in prange(n):
+        src = tv_rows if mdbc2 and mode[i] == mdbc else VX
+        out[STVX, i] = state[src, i]
+        out[STVY, i] = state[src + 1, i]
+        out[STVZ, i] = state[src + 2, i]
+        if mdbc2 and mode[i] == mdbc and state[on_row, i] == 0.0:
+            out[SX, i] = PARKED_X
+
+
 def single_view(rows: np.ndarray) -> SingleParticles:
-    """The pair-loop view of a float32 copy made by ``fill_single``."""
-    return SingleParticles(*(rows[r] for r in range(SINGLE_ROWS)))
+    """The pair-loop view of a float32 copy made by ``fill_single`` (a fluid copy's viscous velocity
+    is its velocity: the same rows)."""
+    tv = (SVX, SVY, SVZ) if rows.shape[0] == SINGLE_ROWS else (STVX, STVY, STVZ)
+    return SingleParticles(*(rows[r] for r in range(SINGLE_ROWS)), *(rows[r] for r in tv))
 
 
 @njit(cache=True, inline="always")

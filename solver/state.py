@@ -6,7 +6,8 @@ row numbers are named here, and nowhere else:
 
   fluid     x y z vx vy vz rho, then the same seven at t^n (the symplectic predictor's start)
   boundary  x y z vx vy vz rho, rho at t^n, z at t = 0 (gate motion), ghost-node offset gx gy gz
-            (mDBC); int rows: body index, gate flag, treatment (DBC/mDBC)
+            (mDBC), the velocity the fluid's viscosity sees tvx tvy tvz and the on flag (mDBC2,
+            solver/mdbc.py); int rows: body index, gate flag, treatment (DBC/mDBC)
 """
 from __future__ import annotations
 
@@ -18,7 +19,8 @@ X, Y, Z, VX, VY, VZ, RHO = range(7)
 SAVED = 7                      # fluid: row of x at t^n; row SAVED + k holds row k at t^n
 FLUID_ROWS = 14
 RHO_N, Z0, GX, GY, GZ = 7, 8, 9, 10, 11       # boundary rows after the first seven
-BOUND_ROWS = 12
+TVX, TVY, TVZ, ON = 12, 13, 14, 15            # mDBC2: viscous velocity, 1 = on / 0 = switched off (dry)
+BOUND_ROWS = 16
 BODY, GATE, MODE = 0, 1, 2                    # boundary int rows
 
 

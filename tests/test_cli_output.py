@@ -35,6 +35,7 @@ def test_netcdf_carries_the_contract(run_file):
         assert ds[name].dims == dims
         assert ds[name].attrs["units"] == units[name]
         assert np.all(np.isfinite(ds[name].values))
+    assert ds.wall_pressure.dims == ("time", "probe") and ds.wall_pressure.attrs["units"] == "Pa"
     for coord in ("gauge_x", "gauge_y", "probe_x", "probe_y", "probe_z"):
         assert ds[coord].attrs["units"] == "m"
     assert ds.time.attrs["units"] == "s"

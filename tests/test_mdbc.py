@@ -136,13 +136,17 @@ def test_mdbc_keeps_the_wall_layer_where_dbc_lets_it_drift(hydrostatic_runs):
     assert drift_m < dp
 
 
-def test_no_fluid_particle_crosses_a_mdbc_wall():
-    """Coarse dam break onto the end wall: fluid may reach into the half spacing in front of the
-    first wall layer (original mDBC has no no-penetration correction), but never passes it by more
-    than half a spacing more, and nothing leaves the tank."""
+@pytest.mark.parametrize("mdbc2, limit", [({}, 0.01), ({"mdbc_slip": "noslip", "mdbc_no_penetration": True}, 0.0)],
+                         ids=["mdbc", "mdbc2_no_penetration"])
+def test_no_fluid_particle_crosses_a_mdbc_wall(mdbc2, limit):
+    """Coarse dam break onto the end wall (dp 10 mm).  Plain mDBC lets fluid reach into the half
+    spacing in front of the first wall layer, but never past it by more than half a spacing more
+    (limit dp; measured 6.2 mm; mDBC2 without the correction 9.1 mm), and nothing leaves the tank.
+    With mDBC2's no-penetration correction no particle passes the wall interface at all (limit 0;
+    measured: every particle stays 2.5 mm inside)."""
     dp = 0.01
     case = complete_case({
-        "dp": dp, "kappa": 1.0, "t_end": 0.4, "output_interval": 0.02, "bc": "mdbc",
+        "dp": dp, "kappa": 1.0, "t_end": 0.4, "output_interval": 0.02, "bc": "mdbc", **mdbc2,
         "tank": {"length": 0.4, "width": 0.1, "height": 0.3, "lid": False},
         "fluid": [{"name": "column", "min": [0.0, 0.0, 0.0], "max": [0.1, 0.1, 0.2]}],
     })
@@ -158,4 +162,4 @@ def test_no_fluid_particle_crosses_a_mdbc_wall():
     sim.run(hook=record)
     assert sim.excluded == 0
     # the wall interface is at 0, the first boundary layer at dp/2 behind it, the second at 3dp/2
-    assert max(worst) < dp, max(worst)
+    assert max(worst) < limit, max(worst)

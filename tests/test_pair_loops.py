@@ -24,7 +24,7 @@ from solver import cells
 from solver.case import load_case
 from solver.interaction import count_pairs, row_work
 from solver.simulation import Simulation
-from solver.state import AX, AY, AZ, DRHO, GX, GZ, MODE, RHO, VISC_DT, VX, VZ, X, Z
+from solver.state import AX, AY, AZ, DRHO, GX, GZ, MODE, ON, RHO, TVX, TVZ, VISC_DT, VX, VZ, X, Z
 
 ROOT = Path(__file__).resolve().parent.parent
 CASE = ROOT / "config" / "cases" / "hydrostatic.yaml"
@@ -84,25 +84,32 @@ def _reference_rates(sim):
     eta2 = 0.01 * h * h
     f_pos, f_vel, f_rho = sim.fs[X:Z + 1, :sim.nf].T, sim.fs[VX:VZ + 1, :sim.nf].T, sim.fs[RHO, :sim.nf]
     b_pos, b_vel, b_rho = sim.bs[X:Z + 1, :sim.nb].T, sim.bs[VX:VZ + 1, :sim.nb].T, sim.bs[RHO, :sim.nb]
+    # mDBC2 (solver/mdbc.py): a switched-off particle has mass 0; the viscosity and the dt term see the
+    # particle's tangential velocity, the continuity term its own (the wall's)
+    mdbc2 = sim.mdbc2 & (sim.bi[MODE, :sim.nb] == 1)
+    b_on = np.where(mdbc2, sim.bs[ON, :sim.nb], 1.0)
+    b_visc_vel = np.where(mdbc2[:, None], sim.bs[TVX:TVZ + 1, :sim.nb].T, b_vel)
     f_p, f_c = _tait(f_rho, sim)
     b_p, b_c = _tait(b_rho, sim)
     out = np.zeros((5, sim.nf))
     ddt_sum = np.zeros(sim.nf)
     has_wall = np.zeros(sim.nf, bool)
     ddt = 0.0 if c["diffusion"] == "none" else 2.0 * c["delta"] * h * d.c0
-    for pos, vel, rho, p, cs, alpha, fluid in ((f_pos, f_vel, f_rho, f_p, f_c, c["alpha"], True),
-                                               (b_pos, b_vel, b_rho, b_p, b_c, c["alpha"] * c["visco_bound_factor"], False)):
+    for pos, vel, visc_vel, on, rho, p, cs, alpha, fluid in (
+            (f_pos, f_vel, f_vel, 1.0, f_rho, f_p, f_c, c["alpha"], True),
+            (b_pos, b_vel, b_visc_vel, b_on, b_rho, b_p, b_c, c["alpha"] * c["visco_bound_factor"], False)):
         r = f_pos[:, None, :] - pos[None, :, :]
         v = f_vel[:, None, :] - vel[None, :, :]
         r2 = (r**2).sum(-1)
-        near = (r2 < 4 * h * h) & (r2 > 1e-18)
+        near = (r2 < 4 * h * h) & (r2 > 1e-18) & (np.broadcast_to(on, len(pos))[None, :] > 0)
         q = np.sqrt(r2) / h
         F = np.where(near, -5.0 * a_d * np.clip(1 - q / 2, 0, None) ** 3 / h**2, 0.0)
         vr = (v * r).sum(-1)
+        vr_visc = ((f_vel[:, None, :] - visc_vel[None, :, :]) * r).sum(-1)
         rho_i, rho_j = f_rho[:, None], rho[None, :]
-        mu = h * vr / (r2 + eta2)
+        mu = h * vr_visc / (r2 + eta2)
         cbar = d.c0 if c["visc_cbar"] == "c0" else 0.5 * (f_c[:, None] + cs[None, :])
-        visc = np.where(vr < 0, -alpha * cbar * mu / (0.5 * (rho_i + rho_j)), 0.0)
+        visc = np.where(vr_visc < 0, -alpha * cbar * mu / (0.5 * (rho_i + rho_j)), 0.0)
         k = m * ((f_p[:, None] + p[None, :]) / (rho_i * rho_j) + visc) * F
         out[:3] -= np.einsum("ij,ijk->ki", k, r)
         ratio = rho_i / rho_j if c["continuity"] == "dsph" else 1.0
@@ -112,7 +119,7 @@ def _reference_rates(sim):
             ddt_sum += (ddt * drho * F * r2 / (r2 + eta2) * m / rho_j).sum(1)
         else:
             has_wall = near.any(1)
-        s = vr / (r2 + eta2)
+        s = vr_visc / (r2 + eta2)
         term = np.abs(s) if c["dt_rule"] == "local" else s
         out[4] = np.maximum(out[4], np.where(near, term, 0.0).max(1))
     if c["diffusion"] == "fourtakas_partial":
@@ -132,7 +139,10 @@ LEGACY = ["visc_cbar=local", "continuity=monaghan", "ddt_hydrostatic=linear", "d
     ["diffusion=molteni", "visc_cbar=local"],
     ["coef_sound=10"],                 # a soft fluid, where the exact and the linear hydrostatic part differ
     ["coef_sound=10", "ddt_hydrostatic=linear"],
-], ids=["dsph", "legacy", "fourtakas_partial", "molteni", "exact_soft", "linear_soft"])
+    ["bc=mdbc", "mdbc_slip=noslip"],   # mDBC2: dry particles off, the viscosity sees the mirrored velocity
+    ["bc=mdbc", "mdbc_slip=freeslip", "dt_rule=local"],
+], ids=["dsph", "legacy", "fourtakas_partial", "molteni", "exact_soft", "linear_soft", "mdbc2_noslip",
+        "mdbc2_freeslip"])
 def test_fluid_rates_match_the_equations_summed_over_all_pairs(options):
     sim = _perturbed(["alpha=0.05", "visco_bound_factor=0.5"] + options)
     ref = _reference_rates(sim)
