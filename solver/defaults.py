@@ -81,7 +81,7 @@ PARAMETERS: dict[str, Parameter] = {
     "mdbc_slip": Parameter("vel0", str, "velocity of mDBC boundary particles: vel0, the wall's own (mDBC, "
                            "[DSPH] SlipMode 1 'DBC vel=0'), or mDBC2 ([DSPH] v5.4 SlipMode 2 / 3: dry particles "
                            "switched off, pressure cloning, the fluid's viscosity sees the tangential part of "
-                           "2 v_wall - v_ghost) with noslip, or of v_ghost with freeslip; solver/mdbc.py",
+                           "2 v_wall - v_ghost) with noslip, or of v_ghost with freeslip; solver/mdbc2.py",
                            choices=("vel0", "noslip", "freeslip")),
     "mdbc_no_penetration": Parameter(False, bool, "mDBC2's no-penetration correction of fluid particles moving "
                                      "into the first boundary layer ([DSPH] v5.4 MDBC2_NoPen); needs mdbc_slip "

@@ -77,7 +77,7 @@ def correct_boundary(n, s, mode, drho, dt, rho0):
 @njit(cache=True, parallel=True)
 def apply_no_penetration(n, s, corr, dt):
     """After ``correct_fluid``: a particle with a no-penetration correction (corr[3] > 0, from
-    mdbc.no_penetration_velocities) gets v^{n+1} = v^n + corr and r^{n+1} = r^n + dt v^{n+1}
+    mdbc2.no_penetration_velocities) gets v^{n+1} = v^n + corr and r^{n+1} = r^n + dt v^{n+1}
     instead (DualSPHysics v5.4 JSphCpu::ComputeSymplecticCorr, MDBC2_NoPen)."""
     for i in prange(n):
         if corr[3, i] > 0.0:

@@ -17,22 +17,7 @@ node the density stays rho0.  Boundary densities are kept >= rho0, as for DBC, s
 not attract fluid.  Slip mode ``mdbc_slip: vel0``: the wall's own velocity (zero for fixed
 walls), DualSPHysics' "DBC vel=0" default (SlipMode 1).
 
-mDBC2 (``mdbc_slip: noslip`` or ``freeslip``; DualSPHysics v5.4 SlipMode 2 / 3, JSphCpu_mdbc.cpp
-InteractionMdbc2CorrectionT2; English et al. 2022 section 2.3 for the velocity mirror):
-  - a particle whose ghost node has no fluid within 2h is switched off: it gets rho0 and drops out
-    of the fluid's sums (DualSPHysics gives it mass 0, BMODE_MDBC2OFF), so a dry wall neither
-    pushes nor pulls;
-  - the ghost density is the corrected value rho_g itself (no gradient extrapolation) where the
-    kernel sum sum V W >= 0.1 and the matrix is invertible (|det| >= 1e-3) and well conditioned
-    (dp^2 ||A||_inf ||A^-1||_inf <= 50), else Shepard (kept >= rho0 where sum V W < 0.1);
-  - pressure cloning: p_b = c0^2 (rho_g - rho0) + rho0 ((g - a_wall) . n) ((x_b - x_g) . n), with
-    n the unit normal and g the gravity vector, and rho_b = rho0 + p_b / c0^2 (Mdbc2PressClone),
-    held over the step without the DBC clamp at rho0;
-  - the ghost velocity v_g is the Shepard mean of the fluid's; the boundary particle takes
-    v_b = 2 v_wall - v_g (no-slip) or v_g (free slip), and the fluid's viscosity sees its
-    tangential part (v_b - (v_b . n) n), while the continuity term keeps the wall's velocity.
-No-penetration (``mdbc_no_penetration``; DualSPHysics v5.4 MDBC2_NoPen, JSphCpu.cpp
-InteractionForcesFluid and ComputeSymplecticCorr): see ``no_penetration_velocities``.
+mDBC2 (``mdbc_slip: noslip`` or ``freeslip``) and its no-penetration correction: solver/mdbc2.py.
 """
 from __future__ import annotations
 
@@ -42,22 +27,14 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .cells import cell_of, count_in_box, neighbour_rows, row_range
+from .cells import cell_of, count_in_box, neighbour_rows
 from .kernel import wendland_grad_factor_unchecked, wendland_w_unchecked
 from .simd import FOUR, ONE, TWO, ZERO
 from .single import candidates
-from .state import GX, GY, GZ, ON, RHO, TVX, TVY, TVZ, VX, VY, VZ, X, Y, Z
 
 # |det| of the h-scaled correction matrix below which the Shepard fallback is used
 # (DualSPHysics' mDBC determinant limit, 1e-3).
 DET_MIN = 1e-3
-# mDBC2 (DualSPHysics v5.4 JSphCpu_mdbc.cpp InteractionMdbc2CorrectionT2): below this kernel sum
-# sum V W the ghost density is Shepard's, kept >= rho0 [-]; above this scaled condition number
-# dp^2 ||A||_inf ||A^-1||_inf the corrected value is replaced by Shepard's [-]
-MDBC2_MIN_KERNEL_SUM = 0.1
-MDBC2_MAX_CONDITION = 50.0
-# mDBC2 slip modes (case key mdbc_slip; vel0 is plain mDBC)
-NOSLIP, FREESLIP = 0, 1
 
 
 @njit(cache=True)
@@ -94,7 +71,7 @@ def solve4(a, b, out):
 
 
 @njit(cache=True, parallel=True)
-def _flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, rho0, flag):
+def flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, rho0, flag):
     """Flag the mDBC particles whose ghost node has fluid near it; the others (dry walls) get rho0."""
     brho = bound.rho     # (writes inside prange through a tuple's attribute are lost in Numba 0.68;
     #                     through an array taken from it before the loop they are kept)
@@ -124,7 +101,7 @@ def _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, centre, det
         sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
         sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         for r in range(n):
-            sums = _add_sums(sums, _ghost_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k))
+            sums = add_sums(sums, ghost_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k))
         excess = _extrapolate(sums, work[numba.get_thread_id()], gox[i], goy[i], goz[i], 1.0 / k.h, det_min)
         brho[i] = rho0 + max(excess, 0.0)
 
@@ -139,13 +116,13 @@ def mdbc_density(nb, bound, gox, goy, goz, bmode, fluid, fstart, g, k, centre, d
     rows_work the stencil scratch and flag a bool scratch of nb, so that nothing is allocated but
     the list of wet ghost nodes, over which the threads share the work evenly.
     """
-    _flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, np.float64(k.rho0), flag)
+    flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, np.float64(k.rho0), flag)
     wet = np.flatnonzero(flag[:nb])
     _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, centre, det_min, work, rows_work)
 
 
 @njit(cache=True, inline="always")
-def _add_sums(s, t):
+def add_sums(s, t):
     """Element-wise sum of two 17-tuples of ghost-node sums (the row's float32 ones into float64)."""
     return (s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3], s[4] + t[4], s[5] + t[5], s[6] + t[6],
             s[7] + t[7], s[8] + t[8], s[9] + t[9], s[10] + t[10], s[11] + t[11], s[12] + t[12],
@@ -153,7 +130,7 @@ def _add_sums(s, t):
 
 
 @njit(cache=True, inline="always")
-def _ghost_sums(gx, gy, gz, fluid, lo, hi, k):
+def ghost_sums(gx, gy, gz, fluid, lo, hi, k):
     """The 17 distinct sums of the 4x4 system of the ghost node (gx, gy, gz) over fluid[lo:hi].
 
     With x = (x_f - x_g)/h, V the volume, W the kernel and G = -F h V (grad_g W = G x / h ... scaled):
@@ -228,213 +205,3 @@ def _extrapolate(s, scratch, ox, oy, oz, inv_h, det_min):
 def mdbc_work() -> np.ndarray:
     """Per-thread scratch for mdbc_density."""
     return np.zeros((numba.config.NUMBA_NUM_THREADS, 3, 4, 4))
-
-
-# ------------------------------------------------------------------ mDBC2
-@njit(cache=True)
-def invert4(a, inv, copy):
-    """Inverse of the 4x4 matrix a into inv, a column at a time with ``solve4`` on a copy of a
-    (``copy``: 4x4 scratch); returns det(a), 0 for a singular matrix (inv then unspecified)."""
-    det = 0.0
-    for col in range(4):
-        copy[:, :] = a
-        column = inv[:, col]
-        column[:] = 0.0
-        column[col] = 1.0
-        det = solve4(copy, column, column)     # (b and the solution may share storage)
-        if det == 0.0:
-            return 0.0
-    return det
-
-
-@njit(cache=True, inline="always")
-def _inf_norm(m):
-    """The infinity norm (largest absolute row sum) of a 4x4 matrix."""
-    best = 0.0
-    for r in range(4):
-        best = max(best, abs(m[r, 0]) + abs(m[r, 1]) + abs(m[r, 2]) + abs(m[r, 3]))
-    return best
-
-
-@njit(cache=True, inline="always")
-def _ghost_velocity_sums(gx, gy, gz, fluid, lo, hi, k):
-    """sum V W v over fluid[lo:hi] near the ghost node (gx, gy, gz): the numerator of the Shepard
-    velocity (DualSPHysics v5.4 InteractionMdbc2CorrectionT2, velp1); float32, branch-free."""
-    h = k.h
-    support2 = FOUR * h * h
-    inv_h = ONE / h
-    sx = sy = sz = ZERO
-    span, hi = candidates(lo, hi)
-    for j in span:
-        rx = fluid.x[j] - gx
-        ry = fluid.y[j] - gy
-        rz = fluid.z[j] - gz
-        r2 = rx * rx + ry * ry + rz * rz
-        inside = ONE if (r2 < support2) and (j < hi) else ZERO
-        q = min(math.sqrt(r2) * inv_h, TWO)
-        kw = wendland_w_unchecked(q, k.a_d) * inside * k.mass * fluid.inv_rho[j]
-        sx += kw * fluid.vx[j]
-        sy += kw * fluid.vy[j]
-        sz += kw * fluid.vz[j]
-    return sx, sy, sz
-
-
-@njit(cache=True, inline="always")
-def _mdbc2_excess(s, scratch, h, dp, det_min):
-    """rho_g - rho0 at the ghost node from its sums (of e = rho - rho0), DualSPHysics v5.4's mDBC2
-    choice: Shepard (>= 0) where sum V W < MDBC2_MIN_KERNEL_SUM; the corrected value where the
-    unscaled matrix A is invertible and dp^2 ||A||_inf ||A^-1||_inf <= MDBC2_MAX_CONDITION; else Shepard.
-
-    A in SI units from the h-scaled sums of ``_ghost_sums``: A[0, 0] = w0, A[0, k] = h w_k,
-    A[k, 0] = g_k / h, A[k, l] = g_kl; right-hand side [wr, gr_k / h].
-    """
-    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s
-    shepard = wr / w0
-    if w0 < MDBC2_MIN_KERNEL_SUM:
-        return max(shepard, 0.0)
-    a, inv = scratch[0], scratch[1]
-    inv_h = 1.0 / h
-    a[0, 0], a[0, 1], a[0, 2], a[0, 3] = w0, h * w1, h * w2, h * w3
-    a[1, 0], a[1, 1], a[1, 2], a[1, 3] = g1 * inv_h, g11, g12, g13
-    a[2, 0], a[2, 1], a[2, 2], a[2, 3] = g2 * inv_h, g12, g22, g23
-    a[3, 0], a[3, 1], a[3, 2], a[3, 3] = g3 * inv_h, g13, g23, g33
-    det = invert4(a, inv, scratch[2])
-    if abs(det) < det_min:
-        return shepard
-    if dp * dp * _inf_norm(a) * _inf_norm(inv) > MDBC2_MAX_CONDITION:
-        return shepard
-    return inv[0, 0] * wr + (inv[0, 1] * gr1 + inv[0, 2] * gr2 + inv[0, 3] * gr3) * inv_h
-
-
-@njit(cache=True, inline="always")
-def _switch_off(bs, i, rho0):
-    """An mDBC2 particle with no fluid near its ghost node: rho0, off, and the tangential part of
-    the wall's velocity (DualSPHysics v5.4 InteractionMdbc2CorrectionT2, BMODE_MDBC2OFF)."""
-    bs[RHO, i] = rho0
-    bs[ON, i] = 0.0
-    _set_tangential(bs, i, bs[VX, i], bs[VY, i], bs[VZ, i])
-
-
-@njit(cache=True, inline="always")
-def _set_tangential(bs, i, vx, vy, vz):
-    """bs[TVX.., i] = v - (v . n) n with n the unit normal along the ghost offset (Mdbc2TangenVel)."""
-    gx, gy, gz = bs[GX, i], bs[GY, i], bs[GZ, i]
-    inv = 1.0 / math.sqrt(gx * gx + gy * gy + gz * gz)
-    nx, ny, nz = gx * inv, gy * inv, gz * inv
-    vn = vx * nx + vy * ny + vz * nz
-    bs[TVX, i] = vx - vn * nx
-    bs[TVY, i] = vy - vn * ny
-    bs[TVZ, i] = vz - vn * nz
-
-
-@njit(cache=True, parallel=True)
-def _switch_off_dry(nb, bs, bmode, wet, rho0):
-    for i in prange(nb):
-        if bmode[i] == 1 and not wet[i]:
-            _switch_off(bs, i, rho0)
-
-
-@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip,
-                   work, rows_work):
-    rho0 = np.float64(k.rho0)
-    h = np.float64(k.h)
-    for w in prange(wet.shape[0]):
-        i = wet[w]
-        ox, oy, oz = bs[GX, i], bs[GY, i], bs[GZ, i]
-        gx, gy, gz = bs[X, i] + ox, bs[Y, i] + oy, bs[Z, i] + oz
-        rows = rows_work[numba.get_thread_id()]
-        n = neighbour_rows(gx, gy, gz, g, rows)
-        sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
-        sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        vx = vy = vz = 0.0
-        for r in range(n):
-            lo, hi = fstart[rows[r, 0]], fstart[rows[r, 1]]
-            sums = _add_sums(sums, _ghost_sums(sx, sy, sz, fluid, lo, hi, k))
-            px, py, pz = _ghost_velocity_sums(sx, sy, sz, fluid, lo, hi, k)
-            vx += np.float64(px)
-            vy += np.float64(py)
-            vz += np.float64(pz)
-        w0 = sums[0]
-        if w0 <= 0.0:      # no fluid within 2h of the ghost node (DualSPHysics: "unsubmerged")
-            _switch_off(bs, i, rho0)
-            continue
-        excess = _mdbc2_excess(sums, work[numba.get_thread_id()], h, dp, det_min)
-        # pressure cloning: p_b = c0^2 e_g + rho0 ((g - a_wall) . n) ((x_b - x_g) . n), g = (0, 0, -gravity)
-        dist = math.sqrt(ox * ox + oy * oy + oz * oz)
-        nz = oz / dist
-        wall_acc = gate_acc if gate[i] == 1 else 0.0        # the wall's vertical acceleration [m/s^2]
-        p_b = c0 * c0 * excess + rho0 * dist * (gravity + wall_acc) * nz
-        bs[RHO, i] = rho0 + p_b / (c0 * c0)
-        bs[ON, i] = 1.0
-        vx, vy, vz = vx / w0, vy / w0, vz / w0          # Shepard velocity of the ghost node
-        if slip == NOSLIP:                               # v_b = 2 v_wall - v_g
-            vx, vy, vz = 2.0 * bs[VX, i] - vx, 2.0 * bs[VY, i] - vy, 2.0 * bs[VZ, i] - vz
-        _set_tangential(bs, i, vx, vy, vz)
-
-
-def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc,
-                slip, work, rows_work, flag):
-    """mDBC2: density (pressure cloning), on flag and viscous velocity of every mDBC particle, into
-    the rows RHO, ON and TVX.. of the boundary state ``bs`` (module docstring).
-
-    bound: the float64 view of ``bs`` (state.particles); fluid: the fluid's float32 copy, k the
-    float32 pair constants; dp [m], c0 [m/s], gravity [m/s^2] (acting in -z); gate: the gate flag
-    per boundary particle and gate_acc the gate's present upward acceleration [m/s^2] (the wall
-    acceleration of the pressure cloning; fixed walls: 0); slip: NOSLIP or FREESLIP.  Scratch as
-    for ``mdbc_density``.
-    """
-    rho0 = np.float64(k.rho0)
-    _flag_wet_ghosts(nb, bound, bs[GX], bs[GY], bs[GZ], bmode, fstart, g, rho0, flag)
-    _switch_off_dry(nb, bs, bmode, flag, rho0)
-    wet = np.flatnonzero(flag[:nb])
-    _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip, work,
-                   rows_work)
-
-
-@njit(cache=True, parallel=True)
-def no_penetration_velocities(nf, fs, bs, bmode, bstart, g, dp, rows_work, out):
-    """The no-penetration correction of DualSPHysics v5.4 (MDBC2_NoPen; JSphCpu.cpp
-    InteractionForcesFluid, "No Penetration Correction") for every fluid particle, into
-    out[0:3] (the velocity correction [m/s]) and out[3] (the number of boundary particles that
-    asked for it; 0 = none).
-
-    For each mDBC particle b of the first layer (ghost offset |x_g - x_b| < 1.75 dp) within
-    1.25 dp of fluid particle a, with unit normal n, normal distance d = n . (x_a - x_b) below
-    0.75 |x_g - x_b| and a approaching it ((v_a - v_wall) . n < 0):
-        dv_a -= (2.5 - 2 max(d / |x_g - x_b|, 0.25)) ((v_a - v_wall) . n) n,
-    averaged over those b.  The corrector then replaces a's velocity update (integrator.py,
-    ``apply_no_penetration``).  fs, bs: the float64 states at the corrector's evaluation.
-    """
-    near, layer = 1.25 * dp, 1.75 * dp
-    for i in prange(nf):
-        rows = rows_work[numba.get_thread_id()]
-        xi, yi, zi = fs[X, i], fs[Y, i], fs[Z, i]
-        n = neighbour_rows(xi, yi, zi, g, rows)
-        cx = cy = cz = 0.0
-        count = 0.0
-        for r in range(n):
-            for j in row_range(bstart[rows[r, 0]], bstart[rows[r, 1]]):
-                if bmode[j] != 1:
-                    continue
-                rx, ry, rz = xi - bs[X, j], yi - bs[Y, j], zi - bs[Z, j]
-                if rx * rx + ry * ry + rz * rz >= near * near:
-                    continue
-                gx, gy, gz = bs[GX, j], bs[GY, j], bs[GZ, j]
-                norm = math.sqrt(gx * gx + gy * gy + gz * gz)
-                nx, ny, nz = gx / norm, gy / norm, gz / norm
-                normal_dist = nx * rx + ny * ry + nz * rz
-                if not (normal_dist < 0.75 * norm and norm < layer):
-                    continue
-                vn = (fs[VX, i] - bs[VX, j]) * nx + (fs[VY, i] - bs[VY, j]) * ny + (fs[VZ, i] - bs[VZ, j]) * nz
-                if vn < 0.0:
-                    factor = 2.5 - 2.0 * max(normal_dist / norm, 0.25)
-                    cx -= factor * vn * nx
-                    cy -= factor * vn * ny
-                    cz -= factor * vn * nz
-                    count += 1.0
-        if count > 0.0:
-            out[0, i], out[1, i], out[2, i] = cx / count, cy / count, cz / count
-        else:
-            out[0, i] = out[1, i] = out[2, i] = 0.0
-        out[3, i] = count

@@ -16,7 +16,8 @@ from .derived import Derived, derive
 from .geometry import build_particles, geometry_attributes
 from .interaction import active_boundary, boundary_rates, count_pairs, fluid_rates, row_work
 from .kernel import alpha_d
-from .mdbc import DET_MIN, FREESLIP, NOSLIP, mdbc2_state, mdbc_density, mdbc_work, no_penetration_velocities
+from .mdbc import DET_MIN, mdbc_density, mdbc_work
+from .mdbc2 import FREESLIP, NOSLIP, mdbc2_state, no_penetration_velocities
 from .output import build_dataset, run_attributes
 from .parity import hydrostatic_coefficients, parity_constants
 from .sensors import place_sensors
@@ -81,7 +82,7 @@ class Simulation:
         self.bi = np.zeros((3, self.nb), np.int64)
         self.bi[BODY], self.bi[GATE], self.bi[MODE] = parts.bound_body, parts.bound_gate, parts.bound_mode
         self.has_mdbc = bool(np.any(parts.bound_mode == MDBC))
-        self.mdbc2 = self.has_mdbc and self.case["mdbc_slip"] != "vel0"     # solver/mdbc.py: mDBC2
+        self.mdbc2 = self.has_mdbc and self.case["mdbc_slip"] != "vel0"     # solver/mdbc2.py
         self.no_penetration = self.mdbc2 and self.case["mdbc_no_penetration"]
         self.bound_moves = bool(np.any(parts.bound_gate == 1))   # else the boundary is sorted once
         self._bound_sorted = False
@@ -180,7 +181,7 @@ class Simulation:
         """mDBC (or mDBC2) boundary densities, and for mDBC2 the on flags and viscous velocities."""
         bs, c = self.bs, self.case
         args = (single_view(self.f32), self.fcells.start, self.grid_args, self.pair_constants32, self.centre, DET_MIN)
-        if self.mdbc2:
+        if self.mdbc2:       # (the gate's acceleration at t^n: with mdbc_corrector also in the corrector)
             slip = NOSLIP if c["mdbc_slip"] == "noslip" else FREESLIP
             mdbc2_state(self.nb, self._bound(), bs, self.bi[MODE], *args, c["dp"], self.d.c0, c["gravity"],
                         self.bi[GATE], integrator.gate_acceleration(c["gate"], self.t), slip, self._mdbc_work,
@@ -220,7 +221,7 @@ class Simulation:
 
     def _no_penetration_corrections(self) -> np.ndarray:
         """mDBC2's no-penetration velocity corrections at the corrector's state t^{n+1/2}
-        (mdbc.no_penetration_velocities), rows 0-2 [m/s] and 3 (count)."""
+        (mdbc2.no_penetration_velocities), rows 0-2 [m/s] and 3 (count)."""
         corr = self._nopen[:, : self.nf]
         no_penetration_velocities(self.nf, self.fs, self.bs, self.bi[MODE], self.bcells.start, self.grid_args,
                                   self.case["dp"], self._rows, corr)

@@ -30,13 +30,13 @@ from .state import C, INV_RHO, P, RHO, VX, VY, VZ, X, Y, Z, PairConstants
 LANES = 8
 
 # rows of the float32 copy; the boundary's copy has three more, the velocity its fluid neighbours'
-# viscosity sees (STVX..: the wall's own, or its mDBC2 tangential velocity, solver/mdbc.py)
+# viscosity sees (STVX..: the wall's own, or its mDBC2 tangential velocity, solver/mdbc2.py)
 SX, SY, SZ, SVX, SVY, SVZ, SRHO_EXCESS, SP, SC, SINV_RHO = range(10)
 SINGLE_ROWS = 10
 STVX, STVY, STVZ = 10, 11, 12
 BOUNDARY_SINGLE_ROWS = 13
 # float32 x of an mDBC2 boundary particle that is switched off: farther from every particle than
-# any kernel support, so it adds exactly nothing to any pair sum (mdbc.py), yet finite, so that
+# any kernel support, so it adds exactly nothing to any pair sum (mdbc2.py), yet finite, so that
 # the masked pair terms stay 0 rather than 0 * inf [m]
 PARKED_X = 1.0e18
 

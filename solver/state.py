@@ -7,7 +7,7 @@ row numbers are named here, and nowhere else:
   fluid     x y z vx vy vz rho, then the same seven at t^n (the symplectic predictor's start)
   boundary  x y z vx vy vz rho, rho at t^n, z at t = 0 (gate motion), ghost-node offset gx gy gz
             (mDBC), the velocity the fluid's viscosity sees tvx tvy tvz and the on flag (mDBC2,
-            solver/mdbc.py); int rows: body index, gate flag, treatment (DBC/mDBC)
+            solver/mdbc2.py); int rows: body index, gate flag, treatment (DBC/mDBC)
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""mDBC2 (DualSPHysics v5.4 SlipMode 2 / 3 and MDBC2_NoPen; solver/mdbc.py): pressure cloning,
+"""mDBC2 (DualSPHysics v5.4 SlipMode 2 / 3 and MDBC2_NoPen; solver/mdbc2.py): pressure cloning,
 dry particles switched off, the mirrored wall velocity, and the no-penetration correction."""
 import numpy as np
 import pytest
@@ -6,7 +6,7 @@ import pytest
 from solver import integrator
 from solver.boundary import MDBC
 from solver.case import CaseError, load_case
-from solver.mdbc import invert4, no_penetration_velocities
+from solver.mdbc2 import invert4, no_penetration_velocities
 from solver.simulation import Simulation
 from solver.single import PARKED_X, SX
 from solver.state import AX, FLUID_ROWS, GZ, MODE, ON, RHO, SAVED, TVX, TVY, TVZ, VX, VZ, X, Y, Z

@@ -84,7 +84,7 @@ def _reference_rates(sim):
     eta2 = 0.01 * h * h
     f_pos, f_vel, f_rho = sim.fs[X:Z + 1, :sim.nf].T, sim.fs[VX:VZ + 1, :sim.nf].T, sim.fs[RHO, :sim.nf]
     b_pos, b_vel, b_rho = sim.bs[X:Z + 1, :sim.nb].T, sim.bs[VX:VZ + 1, :sim.nb].T, sim.bs[RHO, :sim.nb]
-    # mDBC2 (solver/mdbc.py): a switched-off particle has mass 0; the viscosity and the dt term see the
+    # mDBC2 (solver/mdbc2.py): a switched-off particle has mass 0; the viscosity and the dt term see the
     # particle's tangential velocity, the continuity term its own (the wall's)
     mdbc2 = sim.mdbc2 & (sim.bi[MODE, :sim.nb] == 1)
     b_on = np.where(mdbc2, sim.bs[ON, :sim.nb], 1.0)
