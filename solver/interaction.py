@@ -54,7 +54,8 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall):
     within 2h; count is the number of neighbours.
 
     Single precision (single.py): ``a`` and ``b`` are float32 views and ``k`` float32 constants, so
-    the loop runs 8 candidates per AVX2 instruction; the caller adds the row sums in float64.
+    the loop runs 8 candidates per AVX2 instruction (16 with AVX-512, vector_width.py); the caller adds
+    the row sums in float64.
     Branch-free, so that the compiler runs it on several candidates at once (SIMD): a candidate
     outside the support gets inside = 0 and adds exactly nothing (the Wendland factor is also zero
     there); the pair with itself (r = 0) is excluded the same way.  ``diffusion`` (a compile-time

@@ -140,7 +140,7 @@ def ghost_sums(gx, gy, gz, fluid, lo, hi, k):
     column), so solving with e gives rho_g - rho0 and grad rho exactly, and keeps the single-
     precision sums free of the large common part rho0.
     Single precision (float32 copies, positions relative to the grid centre); branch-free
-    (candidates outside 2h, or past hi in the padded range, add zero), so the loop runs 8 lanes.
+    (candidates outside 2h, or past hi in the padded range, add zero), so the loop runs 8 or 16 lanes.
     """
     h = k.h
     support2 = FOUR * h * h

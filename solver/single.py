@@ -1,8 +1,8 @@
 """Single-precision copies of the particle state for the pair loops (mixed precision).
 
 The state is integrated in float64; the pair loops read float32 copies made once per evaluation,
-so that each SIMD instruction works on 8 neighbours instead of 4 (AVX2).  This is the scheme of
-DualSPHysics' CPU code (Dominguez et al. 2022, Comput. Part. Mech. 9, 867, section 3.1: pair
+so that each SIMD instruction works on 8 neighbours instead of 4 (AVX2; 16 with AVX-512,
+vector_width.py).  This is the scheme of DualSPHysics' CPU code (Dominguez et al. 2022, Comput. Part. Mech. 9, 867, section 3.1: pair
 arithmetic in single precision; with "Pos-Double" the positions stay double), made safe by two
 shifts that keep the quantities that enter differences small:
 
@@ -23,11 +23,13 @@ import numpy as np
 from numba import njit, prange
 
 from .cells import row_range
+from .vector_width import FLOAT32_LANES
 from .state import C, INV_RHO, P, RHO, VX, VY, VZ, X, Y, Z, PairConstants
 
-# float32 lanes of one AVX2 vector; the copies have this many spare columns after the last particle,
-# so that the pair loops may read whole vectors past the end of a candidate range (padded_end)
-LANES = 8
+# float32 lanes of one vector (8 for AVX2, 16 for AVX-512: vector_width.py); the copies have this
+# many spare columns after the last particle, so that the pair loops may read whole vectors past
+# the end of a candidate range (padded_end)
+LANES = FLOAT32_LANES
 
 # rows of the float32 copy; the boundary's copy has three more, the velocity its fluid neighbours'
 # viscosity sees (STVX..: the wall's own, or its mDBC2 tangential velocity, solver/mdbc2.py)
@@ -135,7 +137,7 @@ def padded_end(lo, hi):
     """End of the candidate range lo .. hi rounded up to whole SIMD vectors (LANES).
 
     A stencil row holds 10-40 candidates.  Left to itself the vectoriser runs the last hi - lo mod
-    8 of them in a scalar loop, which at 8 float32 lanes costs as much as the vector part; reading
+    LANES of them in a scalar loop, which costs as much as the vector part; reading
     up to LANES - 1 candidates past hi instead (masked out by j < hi, and the float32 copies have
     LANES spare columns at the end) keeps every row in the vector loop.
     """
