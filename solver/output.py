@@ -69,6 +69,9 @@ def build_dataset(samples: dict[str, list], sensors, attrs: dict[str, Any]) -> x
         "probe_x": ("probe", sensors.probe_pos[:, 0], {"units": "m", "long_name": "sampled point x"}),
         "probe_y": ("probe", sensors.probe_pos[:, 1], {"units": "m", "long_name": "sampled point y"}),
         "probe_z": ("probe", sensors.probe_pos[:, 2], {"units": "m", "long_name": "sampled point z"}),
+        "probe_face_shift": ("probe", sensors.probe_face_shift,
+                             {"units": "m", "long_name": "probe's face point moved from the nominal to the modelled "
+                                                         "(lattice) surface, along the outward normal"}),
         "component": ("component", np.array(["x", "y", "z"], dtype=object), {"long_name": "force component"}),
     }
     ds = xr.Dataset(data_vars, coords)

@@ -46,7 +46,7 @@ class Simulation:
         self.threads = numba.get_num_threads()
         self._init_particles()
         self._init_constants()
-        self.sensors = place_sensors(case, self.d.h)
+        self.sensors = place_sensors(case, self.d.h, self.parts.solids)
         self.t = 0.0
         self.steps = 0
         self.dt = 0.0        # last step taken [s]
