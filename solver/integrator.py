@@ -87,6 +87,14 @@ def apply_no_penetration(n, s, corr, dt):
                 s[X + k, i] = s[SAVED + X + k, i] + dt * v
 
 
+def gate_rise(gate: dict | None, t: float) -> float:
+    """How far the gate has risen at time t [m]: 0.5 a t^2 until it reaches its lift, then the lift
+    (0 with no gate)."""
+    if gate is None:
+        return 0.0
+    return min(0.5 * gate["acceleration"] * t * t, gate["lift"])
+
+
 def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: float, lift: float) -> None:
     """Prescribed gate motion: uniform upward acceleration until it has risen by `lift` [m], then rest."""
     rise = 0.5 * acceleration * t * t

@@ -86,6 +86,7 @@ class Simulation:
         self.no_penetration = self.mdbc2 and self.case["mdbc_no_penetration"]
         self.bound_moves = bool(np.any(parts.bound_gate == 1))   # else the boundary is sorted once
         self._bound_sorted = False
+        self._sorted_rise = 0.0      # the gate's rise when the boundary was last sorted [m]
         self._mdbc_work = mdbc_work()
         self._rows = row_work()
         self.grid = self._make_grid()
@@ -150,11 +151,14 @@ class Simulation:
         self.nf = active
         if self.nf == 0:
             raise SimulationError(f"every fluid particle has left the domain by t = {self.t:.6g} s")
-        if self.bound_moves or not self._bound_sorted:
+        # the boundary moves only while the gate rises: once it rests, the last sort's order is the
+        # one a new (stable) sort would give, so skipping it changes nothing
+        rise = integrator.gate_rise(c["gate"], self.t) if self.bound_moves else 0.0
+        if not self._bound_sorted or rise != self._sorted_rise:
             self.bcells.sort(self.bs, self._bscratch, self.nb, RHO, (0.0, math.inf), self.bi, self._biscratch)
             self.bs, self._bscratch = _swap_sorted(self.bs, self._bscratch, self.nb)
             self.bi, self._biscratch = _swap_sorted(self.bi, self._biscratch, self.nb)
-            self._bound_sorted = True
+            self._bound_sorted, self._sorted_rise = True, rise
         self._clock("sort", t0)
 
     def _fluid(self):
