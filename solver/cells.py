@@ -3,11 +3,14 @@
 Monaghan & Lattanzio 1985 (linked lists); Dominguez et al. 2011, Int. J. Numer. Meth. Fluids 67,
 2026 (cell-sorted arrays as in DualSPHysics).  Cell c = cx + nx (cy + ny cz).
 
-Why cells smaller than the support: with cells of side 2h a particle checks the 27 cells around
-it, a volume of (6h)^3 = 216 h^3, for neighbours within a sphere of 33.5 h^3: 84 % of the distance
-checks find nothing, and at h = 2 dp those checks cost more than the physics.  With cells of side
-2h / D and the stencil of ``neighbour_rows`` (only the rows of cells that reach within 2h of the
-particle, each trimmed in x to the cells that do), the checked volume shrinks towards the sphere.
+Why cells smaller than the support, with 8-lane vectors: with cells of side 2h a particle checks
+the 27 cells around it, a volume of (6h)^3 = 216 h^3, for neighbours within a sphere of 33.5 h^3:
+84 % of the distance checks find nothing.  With cells of side 2h / D and the stencil of
+``neighbour_rows`` (only the rows of cells that reach within 2h of the particle, each trimmed in
+x to the cells that do), the checked volume shrinks towards the sphere, but a particle has
+(2 D + 1)^2 rows instead of 9, and every row ends in a reduction of its vector sums.  With
+16-lane vectors the rows of h-cells are one or two vectors long, so those reductions cost more
+than the extra candidates of 2h-cells: D is 2 for AVX2 and 1 for AVX-512 (vector_width.py).
 
 ``CELL_DIVISIONS`` padding cells on every side let the stencil run without bounds checks, and the
 cells of one x-row are contiguous in the sorted arrays, so one row is one index range.
@@ -22,8 +25,12 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-# cells per support radius 2h (measured on SPHERIC Test 2 mid-impact; see README, Performance)
-CELL_DIVISIONS = 2
+from .vector_width import FLOAT32_LANES
+
+# cells per support radius 2h: cells of side h with 8 float32 lanes (AVX2), of side 2h with 16
+# (AVX-512), where a long row fills whole vectors and the per-row reductions of the short rows of
+# h-cells cost more than the extra candidates (docs/performance.md, item 1; measured)
+CELL_DIVISIONS = 1 if FLOAT32_LANES >= 16 else 2
 # most stencil rows a point can have: (2 D + 1)^2
 MAX_ROWS = (2 * CELL_DIVISIONS + 1) ** 2
 
