@@ -26,8 +26,8 @@ axes:
 exclude:
   - {n_p: 0.4, bc: mdbc}   # as in the paper: mDBC is not run at the coarsest resolution
 fixed:
-  t_end: 1.0               # [s] gate opening, the impact on the obstacle, water at P1-P4; P5 needs
-                           # about 2.2 s, which doubles the cost (README, "What the default sweep is")
+  t_end: 2.0               # [s] gate opening, the impact on the obstacle, the wave reflected from
+                           # the end wall; P5 (behind the obstacle) gets wet at about 1.5 s
   output_interval: 0.01    # [s]
 
 # Cost model used only to request resources (mem_mb, runtime) per run, e.g. on SLURM.
