@@ -112,14 +112,29 @@ def paper_table(name: str, levels, obs=None, window=None, spec: Mapping | None =
                  list(dict.fromkeys(notes)))
 
 
-def table4(levels, obs=None, window=None, data_dir=None) -> Table:
-    """Table 4: every gauge for every run of the grid, plus the mean over gauges per run."""
+def _excluded(ran: xr.DataArray | None, params: Mapping[str, Any], axes: list[str]) -> bool:
+    """Whether the sweep left this grid point out on purpose (``has_run`` 0 in the combined data)."""
+    if ran is None or not all(a in ran.dims for a in axes):
+        return False
+    return int(ran.sel({a: params[a] for a in axes}).item()) == 0
+
+
+def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | None = None) -> Table:
+    """Table 4: every gauge for every run of the grid, plus the mean over gauges per run.
+
+    ``ran``: the combined data's ``has_run`` (1 where the grid point was run, 0 where the sweep's
+    ``exclude`` left it out); excluded points get no row, a run that should exist but does not
+    gets a row with status ``missing``.
+    """
     da = as_dataarray(levels, "water_level")
     ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir)
     stations = [str(g) for g in da["gauge"].values]
     rows = []
+    axes = run_axes(da)
     for params, run in iter_runs(da, include_missing=True):
         missing = not np.isfinite(run.values).any()
+        if missing and _excluded(ran, params, axes):
+            continue
         if missing:
             notes.append(f"run {run_label(params)} is missing from the results")
         row = _wide_row(params, None if missing else run, ref_da, ref_params, stations, window,
@@ -133,12 +148,23 @@ def table4(levels, obs=None, window=None, data_dir=None) -> Table:
                  list(dict.fromkeys(notes)))
 
 
+def _holds(obj, var: str) -> bool:
+    """Whether a Dataset (or a netCDF file) holds the variable ``var``."""
+    if isinstance(obj, xr.Dataset):
+        return var in obj
+    if isinstance(obj, (str, os.PathLike)):
+        with xr.open_dataset(obj) as ds:
+            return var in ds
+    return False
+
+
 def paper_tables(levels, obs=None, window=None, data_dir=None) -> dict[str, Table]:
     """Tables 1-4 as a dict ``{"table1": Table, ...}`` (see :func:`paper_table`)."""
+    ran = as_dataarray(levels, "has_run") if _holds(levels, "has_run") else None
     da = as_dataarray(levels, "water_level")
     obs = preload(obs, data_dir)
     tables = {n: paper_table(n, da, obs, window, data_dir=data_dir) for n in PAPER_TABLE_NAMES}
-    tables["table4"] = table4(da, obs, window, data_dir)
+    tables["table4"] = table4(da, obs, window, data_dir, ran)
     return tables
 
 

@@ -76,6 +76,18 @@ def test_table4_every_run_with_mean(make_levels, obs):
     assert sum("missing" in n for n in tab.notes) == 2
 
 
+def test_table4_leaves_out_points_the_sweep_excluded(make_levels, obs):
+    lv = make_levels(missing=[{"n_p": 2, "bc": "mdbc"}, {"n_p": 4, "kappa": 1.2, "bc": "dbc"}])
+    ran = xr.ones_like(lv.water_level.isel(time=0, gauge=0), dtype=int).drop_vars(["time", "gauge"])
+    ran.loc[{"n_p": 2, "bc": "mdbc"}] = 0            # excluded on purpose, like the paper's grid
+    lv["has_run"] = ran
+    tabs = tables.paper_tables(lv, obs)
+    frame = tabs["table4"].frame
+    assert len(frame) == 3 * 2 * 2 - 2                 # the two excluded points have no row
+    assert list(frame["status"]).count("missing") == 1  # the point that should have run
+    assert not ((frame["n_p"] == 2) & (frame["bc"] == "mdbc")).any()
+
+
 def test_arbitrary_axis_names(make_levels, obs):
     lv = make_levels(axes={"alpha": [0.01, 0.02], "n_p": [3, 4], "bc": ["mdbc"]})
     tabs = tables.paper_tables(lv, obs)
