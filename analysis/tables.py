@@ -148,19 +148,16 @@ def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | Non
                  list(dict.fromkeys(notes)))
 
 
-def _holds(obj, var: str) -> bool:
-    """Whether a Dataset (or a netCDF file) holds the variable ``var``."""
-    if isinstance(obj, xr.Dataset):
-        return var in obj
-    if isinstance(obj, (str, os.PathLike)):
-        with xr.open_dataset(obj) as ds:
-            return var in ds
-    return False
-
-
 def paper_tables(levels, obs=None, window=None, data_dir=None) -> dict[str, Table]:
-    """Tables 1-4 as a dict ``{"table1": Table, ...}`` (see :func:`paper_table`)."""
-    ran = as_dataarray(levels, "has_run") if _holds(levels, "has_run") else None
+    """Tables 1-4 as a dict ``{"table1": Table, ...}`` (see :func:`paper_table`).
+
+    A combined dataset's ``has_run`` (or that of the netCDF file, read once) tells Table 4 which
+    grid points the sweep excluded.
+    """
+    if isinstance(levels, (str, os.PathLike)):
+        with xr.open_dataset(levels) as ds:
+            levels = ds.load()
+    ran = levels["has_run"] if isinstance(levels, xr.Dataset) and "has_run" in levels else None
     da = as_dataarray(levels, "water_level")
     obs = preload(obs, data_dir)
     tables = {n: paper_table(n, da, obs, window, data_dir=data_dir) for n in PAPER_TABLE_NAMES}

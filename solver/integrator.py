@@ -87,20 +87,23 @@ def apply_no_penetration(n, s, corr, dt):
                 s[X + k, i] = s[SAVED + X + k, i] + dt * v
 
 
+def gate_motion(acceleration: float, lift: float, t: float) -> tuple[float, float, float]:
+    """Rise [m], upward speed [m/s] and acceleration [m/s^2] of the prescribed gate at time t:
+    uniform upward acceleration until it has risen by ``lift``, then rest."""
+    rise = 0.5 * acceleration * t * t
+    if rise >= lift:
+        return lift, 0.0, 0.0
+    return rise, acceleration * t, acceleration
+
+
 def gate_rise(gate: dict | None, t: float) -> float:
-    """How far the gate has risen at time t [m]: 0.5 a t^2 until it reaches its lift, then the lift
-    (0 with no gate)."""
-    if gate is None:
-        return 0.0
-    return min(0.5 * gate["acceleration"] * t * t, gate["lift"])
+    """How far the gate has risen at time t [m] (0 with no gate)."""
+    return 0.0 if gate is None else gate_motion(gate["acceleration"], gate["lift"], t)[0]
 
 
 def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: float, lift: float) -> None:
-    """Prescribed gate motion: uniform upward acceleration until it has risen by `lift` [m], then rest."""
-    rise = 0.5 * acceleration * t * t
-    speed = acceleration * t
-    if rise >= lift:
-        rise, speed = lift, 0.0
+    """Put the gate particles (gate == 1) where ``gate_motion`` has them at time t, with its speed."""
+    rise, speed, _ = gate_motion(acceleration, lift, t)
     mask = gate[:n] == 1
     s[Z, :n][mask] = s[Z0, :n][mask] + rise
     s[VZ, :n][mask] = speed
@@ -108,9 +111,7 @@ def move_gate(s: np.ndarray, gate: np.ndarray, n: int, t: float, acceleration: f
 
 def gate_acceleration(gate: dict | None, t: float) -> float:
     """The gate's upward acceleration at time t [m/s^2]: its own while it rises, 0 once lifted (or no gate)."""
-    if gate is None or 0.5 * gate["acceleration"] * t * t >= gate["lift"]:
-        return 0.0
-    return float(gate["acceleration"])
+    return 0.0 if gate is None else float(gate_motion(gate["acceleration"], gate["lift"], t)[2])
 
 
 def variable_dt(h: float, cfl: float, ax: np.ndarray, ay: np.ndarray, az: np.ndarray,

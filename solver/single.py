@@ -2,9 +2,9 @@
 
 The state is integrated in float64; the pair loops read float32 copies made once per evaluation,
 so that each SIMD instruction works on 8 neighbours instead of 4 (AVX2; 16 with AVX-512,
-vector_width.py).  This is the scheme of DualSPHysics' CPU code (Dominguez et al. 2022, Comput. Part. Mech. 9, 867, section 3.1: pair
-arithmetic in single precision; with "Pos-Double" the positions stay double), made safe by two
-shifts that keep the quantities that enter differences small:
+vector_width.py).  This is the scheme of DualSPHysics' CPU code (Dominguez et al. 2022, Comput.
+Part. Mech. 9, 867, section 3.1: pair arithmetic in single precision; with "Pos-Double" the
+positions stay double), made safe by two shifts that keep the quantities that enter differences small:
 
 - positions are stored relative to the centre of the grid, so |x| <= half the domain and a
   float32 position is exact to about 1e-7 m for a domain of 3 m: r_ab carries an error of about
@@ -23,8 +23,8 @@ import numpy as np
 from numba import njit, prange
 
 from .cells import row_range
-from .vector_width import FLOAT32_LANES
 from .state import C, INV_RHO, P, RHO, VX, VY, VZ, X, Y, Z, PairConstants
+from .vector_width import FLOAT32_LANES
 
 # float32 lanes of one vector (8 for AVX2, 16 for AVX-512: vector_width.py); the copies have this
 # many spare columns after the last particle, so that the pair loops may read whole vectors past
