@@ -67,16 +67,18 @@ def add_caption(fig: Figure, text: str) -> None:
     fig.text(0.01, 0.004, wrapped, fontsize=CAPTION_SIZE, ha="left", va="bottom")
 
 
-def levels_figure(levels, gauge: str, obs=None, runs=None, window=None, data_dir=None) -> Figure:
+def levels_figure(levels, gauge: str, obs=None, runs=None, window=None, data_dir=None,
+                  reference=None) -> Figure:
     """Water level at ``gauge`` for several runs vs the reference, local error panel below.
 
     Paper Figs 5-10 and 13. The error e_t = z_sph - z_ref (:func:`analysis.metrics.local_error`)
     is evaluated on the reference's times inside ``window`` (:func:`to_common_time_base`).
     The reference (measured data, else the finest run) is drawn once, in black, over the runs;
     a run that is the reference is not drawn again. The caption line says what the reference is.
+    ``reference``: axis values that limit the choice of the reference run (``analysis.reference``).
     """
     da = as_dataarray(levels, "water_level")
-    ref, ref_desc, ref_params, _ = resolve_reference(da, obs, "water_level", data_dir)
+    ref, ref_desc, ref_params, _ = resolve_reference(da, obs, "water_level", data_dir, reference)
     fig = Figure(figsize=(7.0, 5.5), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=[2.2, 1.0])
     has_ref = gauge in [str(g) for g in ref["gauge"].values]
@@ -114,14 +116,14 @@ def _legend_reference_first(ax) -> None:
 
 
 def save_level_figures(levels, out_dir, obs=None, runs=None, window=None, gauges=None,
-                       prefix: str = "levels", data_dir=None) -> list[Path]:
+                       prefix: str = "levels", data_dir=None, reference=None) -> list[Path]:
     """One PNG per gauge, ``<out_dir>/<prefix>_<gauge>.png``; returns the paths."""
     da = as_dataarray(levels, "water_level")
     obs = preload(obs, data_dir)
     gauges = [str(g) for g in da["gauge"].values] if gauges is None else list(gauges)
     paths = []
     for g in gauges:
-        fig = levels_figure(da, g, obs, runs, window, data_dir)
+        fig = levels_figure(da, g, obs, runs, window, data_dir, reference)
         paths.append(atomic_savefig(fig, Path(out_dir) / f"{prefix}_{g}.png", DPI))
     return paths
 

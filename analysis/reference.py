@@ -11,14 +11,16 @@ from . import experimental
 from .runs import as_dataarray, finest_run
 
 
-def resolve_reference(da: xr.DataArray, obs, var: str, data_dir=None):
+def resolve_reference(da: xr.DataArray, obs, var: str, data_dir=None, among=None):
     """Return ``(ref, description, ref_params, notes)`` for the runs in ``da``.
 
     ``obs``: a measured Dataset/DataArray, a case name (loaded with
     :func:`analysis.experimental.load_case` if :func:`~analysis.experimental.has_case_data`,
     otherwise ignored with a note), or None. Without measured data ``ref`` is the finest run of
     ``da`` (:func:`analysis.runs.finest_run`) and ``ref_params`` its parameters; with measured
-    data ``ref_params`` is None. ``ref`` is a DataArray with dims (time, station).
+    data ``ref_params`` is None. ``ref`` is a DataArray with dims (time, station). ``among``
+    (config ``analysis.reference``, axis values such as ``{"bc": "mdbc"}``) limits the choice of
+    the reference run; measured data, when present, take precedence over it (a note says so).
     """
     notes: list[str] = []
     if isinstance(obs, str):
@@ -33,8 +35,11 @@ def resolve_reference(da: xr.DataArray, obs, var: str, data_dir=None):
         ref = as_dataarray(obs, var)
         attrs = obs.attrs if isinstance(obs, xr.Dataset) else ref.attrs
         case = attrs.get("case", "")
+        if among:
+            notes.append(f"analysis.reference {dict(among)} not used: the measured data are the "
+                         "reference")
         return ref, f"the measured data{f' ({case})' if case else ''}", None, notes
-    params, run, desc = finest_run(da)
+    params, run, desc = finest_run(da, among)
     notes.append(f"No measured data available: every run is compared with the {desc}; "
                  "its own row is marked 'reference' (W* = 1 by construction)")
     return run, f"the {desc} (no measured data available)", params, notes

@@ -158,14 +158,23 @@ def select_runs(da: xr.DataArray, spec: Mapping[str, Any]
     return [(p, r) for p, r in iter_runs(da) if matches(p, spec, da.attrs)]
 
 
-def finest_run(da: xr.DataArray) -> tuple[dict[str, Any], xr.DataArray, str]:
+def finest_run(da: xr.DataArray, among: Mapping[str, Any] | None = None
+               ) -> tuple[dict[str, Any], xr.DataArray, str]:
     """The finest existing run: smallest dp (largest n_p); ties -> first in coordinate order.
 
-    Returns ``(params, run, description)``; the description says how it was chosen. Raises
-    ``ValueError`` if the dataset holds no run with data.
+    ``among`` (config key ``analysis.reference``, e.g. ``{"bc": "mdbc", "kappa": 1.2}``) limits
+    the choice to the runs with those axis values. Returns ``(params, run, description)``; the
+    description says how it was chosen. Raises ``ValueError`` if no run with data matches,
+    naming what was asked for and which values the runs have.
     """
-    runs = list(iter_runs(da))
+    among = dict(among or {})
+    _check_reference_keys(da, among)
+    runs = select_runs(da, among) if among else list(iter_runs(da))
     if not runs:
+        if among:
+            have = "; ".join(run_label(p) for p, _ in iter_runs(da)) or "none"
+            raise ValueError(f"analysis.reference: no run with data has {run_label(among)} "
+                             f"(runs with data: {have})")
         raise ValueError(f"no run with data in {da.name!r}")
     s = wall_thickness(da.attrs)
     dps = np.array([dp_of(p, s) for p, _ in runs])
@@ -175,4 +184,15 @@ def finest_run(da: xr.DataArray) -> tuple[dict[str, Any], xr.DataArray, str]:
     else:
         params, run = runs[int(np.nanargmin(dps))]
         how = "smallest dp, i.e. largest n_p; ties broken by the first value of the other axes"
+    if among:
+        how = f"among the runs with {run_label(among)} (analysis.reference): {how}"
     return params, run, f"finest run [{run_label(params)}] ({how})"
+
+
+def _check_reference_keys(da: xr.DataArray, among: Mapping[str, Any]) -> None:
+    """A reference key must be a run axis (n_p and dp name the same axis)."""
+    axes = run_axes(da)
+    for key in among:
+        if key not in axes and not (key in ("n_p", "dp") and {"n_p", "dp"} & set(axes)):
+            raise ValueError(f"analysis.reference: {key!r} is not a run axis of the results "
+                             f"(run axes: {', '.join(axes) or 'none'})")

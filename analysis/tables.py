@@ -59,6 +59,8 @@ def _wide_row(params, run, ref_da, ref_params, stations, window, status, notes):
         if ref_params is not None and params == ref_params:
             status = "reference"
     df = compare(sub, ref_da, window) if sub is not None else pd.DataFrame(columns=["station"])
+    if sub is not None and status != "reference":
+        _note_constant_series(sub, params, window, notes)
     row["status"] = status
     row["t0 [s]"] = float(df["t0"].min()) if len(df) else np.nan
     row["t1 [s]"] = float(df["t1"].max()) if len(df) else np.nan
@@ -73,6 +75,26 @@ def _wide_row(params, run, ref_da, ref_params, stations, window, status, notes):
     return row
 
 
+def _note_constant_series(sub: xr.DataArray, params, window, notes: list) -> None:
+    """Say where a run's series is constant over the window (a gauge dry throughout).
+
+    Pearson r and the printed R* divide by the series' spread, so they are undefined (n/a) there;
+    W* stays defined as long as the reference varies.
+    """
+    t = sub["time"].values
+    inside = np.ones(t.shape, bool) if window is None else (t >= window[0]) & (t <= window[1])
+    flat = []
+    for name in [str(g) for g in sub["gauge"].values]:
+        vals = sub.sel(gauge=name).values[inside]
+        vals = vals[np.isfinite(vals)]
+        if vals.size and np.ptp(vals) == 0.0:
+            flat.append(f"{name} = {vals[0]:g} {_units(sub)}")
+    if flat:
+        notes.append(f"run {run_label(params)} is constant over the window at {', '.join(flat)} "
+                     "(a level of 0 m: dry throughout). Pearson r and R* as printed divide by "
+                     "its spread, so they are n/a there")
+
+
 def _caption(title, ref_desc, window, extra=""):
     win = (f"window {window[0]:g}-{window[1]:g} s" if window is not None
            else "window = overlap of run and reference time ranges (t0/t1 columns)")
@@ -80,19 +102,21 @@ def _caption(title, ref_desc, window, extra=""):
 
 
 def paper_table(name: str, levels, obs=None, window=None, spec: Mapping | None = None,
-                data_dir=None) -> Table:
+                data_dir=None, reference: Mapping | None = None) -> Table:
     """Build one of the paper's Tables 1-3 (``name`` in :data:`PAPER_TABLE_NAMES`, its rows
     chosen by the table's role on the grid of ``levels``: :mod:`analysis.table_roles`), or the
     table that ``spec`` describes (``{"title", "stations", "runs": [{axis: value}, ...]}``).
 
     ``levels``: combined dataset / DataArray / netCDF path with ``water_level(<axes>, time,
     gauge)``. ``obs``: measured Dataset/DataArray, a case name (loaded if its files exist), or
-    None (compare with the finest run). ``window=(t0, t1)`` [s] or None. Axes not named in a run
-    spec may take any value: every matching run gets its own row.
+    None (compare with the finest run). ``window=(t0, t1)`` [s] or None. ``reference``: axis
+    values that limit the choice of the reference run (config ``analysis.reference``; see
+    :func:`analysis.runs.finest_run`). Axes not named in a run spec may take any value: every
+    matching run gets its own row.
     """
     da = as_dataarray(levels, "water_level")
     spec = dict(spec or ROLE_SPECS[name](da))
-    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir)
+    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir, reference)
     rows = []
     for run_spec in spec["runs"]:
         loose = unconstrained_keys(da, run_spec)
@@ -119,7 +143,8 @@ def _excluded(ran: xr.DataArray | None, params: Mapping[str, Any], axes: list[st
     return int(ran.sel({a: params[a] for a in axes}).item()) == 0
 
 
-def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | None = None) -> Table:
+def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | None = None,
+           reference: Mapping | None = None) -> Table:
     """Table 4: every gauge for every run of the grid, plus the mean over gauges per run.
 
     ``ran``: the combined data's ``has_run`` (1 where the grid point was run, 0 where the sweep's
@@ -127,7 +152,7 @@ def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | Non
     gets a row with status ``missing``.
     """
     da = as_dataarray(levels, "water_level")
-    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir)
+    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir, reference)
     stations = [str(g) for g in da["gauge"].values]
     rows = []
     axes = run_axes(da)
@@ -148,7 +173,8 @@ def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | Non
                  list(dict.fromkeys(notes)))
 
 
-def paper_tables(levels, obs=None, window=None, data_dir=None) -> dict[str, Table]:
+def paper_tables(levels, obs=None, window=None, data_dir=None,
+                 reference: Mapping | None = None) -> dict[str, Table]:
     """Tables 1-4 as a dict ``{"table1": Table, ...}`` (see :func:`paper_table`).
 
     A combined dataset's ``has_run`` (or that of the netCDF file, read once) tells Table 4 which
@@ -160,8 +186,9 @@ def paper_tables(levels, obs=None, window=None, data_dir=None) -> dict[str, Tabl
     ran = levels["has_run"] if isinstance(levels, xr.Dataset) and "has_run" in levels else None
     da = as_dataarray(levels, "water_level")
     obs = preload(obs, data_dir)
-    tables = {n: paper_table(n, da, obs, window, data_dir=data_dir) for n in PAPER_TABLE_NAMES}
-    tables["table4"] = table4(da, obs, window, data_dir, ran)
+    tables = {n: paper_table(n, da, obs, window, data_dir=data_dir, reference=reference)
+              for n in PAPER_TABLE_NAMES}
+    tables["table4"] = table4(da, obs, window, data_dir, ran, reference)
     return tables
 
 

@@ -24,15 +24,16 @@ from .runs import as_dataarray, dp_of, iter_runs, matches, run_axes, run_label, 
 PANEL_AXIS = "bc"  # the W* heat map gets one panel per value of this axis
 
 
-def wstar_per_run(levels, obs=None, window=None, data_dir=None):
+def wstar_per_run(levels, obs=None, window=None, data_dir=None, reference=None):
     """W* [-] per existing run and gauge against the reference (:func:`resolve_reference`).
 
     Returns ``(rows, ref_params, ref_desc)``: ``rows`` is a list of ``(params, {gauge: W*})``
     over the gauges that the reference has; ``ref_params`` is the reference run's parameters
-    (None for measured data).
+    (None for measured data). ``reference``: axis values that limit the choice of the reference
+    run (config ``analysis.reference``).
     """
     da = as_dataarray(levels, "water_level")
-    ref, ref_desc, ref_params, _ = resolve_reference(da, obs, "water_level", data_dir)
+    ref, ref_desc, ref_params, _ = resolve_reference(da, obs, "water_level", data_dir, reference)
     ref_names = [str(g) for g in ref["gauge"].values]
     gauges = [str(g) for g in da["gauge"].values if str(g) in ref_names]
     rows = []
@@ -48,7 +49,7 @@ def wstar_per_run(levels, obs=None, window=None, data_dir=None):
 
 
 def wstar_grid(levels, x_axis: str, y_axis: str, obs=None, gauge=None, fixed=None,
-               window=None, data_dir=None):
+               window=None, data_dir=None, reference=None):
     """W* on the grid ``y_axis`` x ``x_axis``: returns ``(values, x_vals, y_vals, description)``.
 
     Per run, W* is that of ``gauge`` or the mean over gauges (gauge=None). Axes other than the
@@ -58,7 +59,7 @@ def wstar_grid(levels, x_axis: str, y_axis: str, obs=None, gauge=None, fixed=Non
     da = as_dataarray(levels, "water_level")
     _check_run_axes(da, (x_axis, y_axis))
     fixed = dict(fixed or {})
-    rows, _, ref_desc = wstar_per_run(da, obs, window, data_dir)
+    rows, _, ref_desc = wstar_per_run(da, obs, window, data_dir, reference)
     values, xv, yv = _grid_from_rows(da, rows, x_axis, y_axis, gauge, fixed)
     others = [a for a in run_axes(da) if a not in (x_axis, y_axis)]
     return values, xv, yv, _grid_description(gauge, ref_desc, others, fixed)
@@ -96,7 +97,7 @@ def _grid_description(gauge, ref_desc: str, others: Sequence[str], fixed: Mappin
 
 
 def wstar_heatmap_figure(levels, x_axis: str, y_axis: str, obs=None, gauge=None, fixed=None,
-                         window=None, data_dir=None) -> Figure:
+                         window=None, data_dir=None, reference=None) -> Figure:
     """Heat map of W* over two sweep axes (see :func:`wstar_grid`); cells show the value.
 
     One panel per value of the boundary treatment ``bc`` when that is a run axis not shown on
@@ -106,7 +107,7 @@ def wstar_heatmap_figure(levels, x_axis: str, y_axis: str, obs=None, gauge=None,
     da = as_dataarray(levels, "water_level")
     _check_run_axes(da, (x_axis, y_axis))
     fixed = dict(fixed or {})
-    rows, _, ref_desc = wstar_per_run(da, obs, window, data_dir)
+    rows, _, ref_desc = wstar_per_run(da, obs, window, data_dir, reference)
     panels = _panel_values(da, (x_axis, y_axis), fixed)
     grids = [_grid_from_rows(da, rows, x_axis, y_axis, gauge, {**fixed, **p}) for p in panels]
     fig = Figure(figsize=(3.2 * len(grids) + 1.4, 4.0), layout="constrained")
@@ -162,7 +163,7 @@ def _draw_heatmap(ax, values, xv, yv, vmin):
     return im
 
 
-def convergence_figure(levels, obs=None, window=None, data_dir=None) -> Figure:
+def convergence_figure(levels, obs=None, window=None, data_dir=None, reference=None) -> Figure:
     """W* [-] against the particle spacing dp [mm] per gauge; one line per other-axes combination.
 
     The Capasso-case analogue of :func:`analysis.spheric.wstar_resolution_figure`: one panel per
@@ -171,7 +172,7 @@ def convergence_figure(levels, obs=None, window=None, data_dir=None) -> Figure:
     by construction. The caption names the reference.
     """
     da = as_dataarray(levels, "water_level")
-    rows, ref_params, ref_desc = wstar_per_run(da, obs, window, data_dir)
+    rows, ref_params, ref_desc = wstar_per_run(da, obs, window, data_dir, reference)
     rows = [(p, ws) for p, ws in rows if p != ref_params]
     gauges = list(rows[0][1]) if rows else []
     if not gauges:

@@ -69,6 +69,11 @@ presets:
       walls.0.thicken: true
       walls.1.thicken: true
       gate.thicken: true
+    analysis:
+      # No measured data for this case: compare with the finest mDBC run at kappa 1.2. mDBC has
+      # no DBC gap at the walls, and it is the treatment that wets every gauge at these dp (the
+      # DBC runs keep P3/P4 dry); kappa 1.2 gives each particle ~300 neighbours instead of ~170.
+      reference: {bc: mdbc, kappa: 1.2}
 
   # Capasso et al. (2021): dp = s/2, s/3, s/4; kappa 1.0, 1.2; DBC (paper's label) and mDBC;
   # mDBC needs three wall layers, which dp = s/2 does not give -> excluded. 10 runs.
@@ -83,6 +88,8 @@ presets:
     fixed:
       t_end: 6.0
       output_interval: 0.01
+    analysis:
+      reference: {bc: mdbc, kappa: 1.2}   # until the measured levels are in the data directory
 
   # SPHERIC Test 2 (issue 7): the DualSPHysics v5.4 reference configuration (dp 0.047 m,
   # h = 2 dp, c0 = 42.9 m/s, 6 s; all other keys in config/cases/spheric_test2.yaml) and a
@@ -128,3 +135,5 @@ analysis:
   window: null             # [t0, t1] in s for the metrics; null = overlap of run and reference
   heatmap_axes: null       # [x, y] axes of the W* heat map; null = resolution axis, kappa, ...
   h_still: null            # [m] hydrostatic reference line in the pressure figure (null: none)
+  reference: null          # without measured data: axis values of the run to compare with, e.g.
+                           # {bc: mdbc, kappa: 1.2} (its finest dp); null = finest run of the grid

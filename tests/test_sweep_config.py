@@ -95,6 +95,21 @@ def test_overlay_equal_to_the_shipped_top_level_leaves_the_preset():
     assert config["presets"]["paper"]["exclude"] == shipped["presets"]["paper"]["exclude"]
 
 
+def test_overlay_analysis_key_wins_over_the_presets():
+    """The default preset sets analysis.reference; an overlay's own value must not be dropped,
+    and an overlay equal to the shipped top level leaves the preset's value."""
+    shipped = yaml.safe_load((ROOT / "config" / "sweep.yaml").read_text())
+    config = yaml.safe_load((ROOT / "config" / "sweep.yaml").read_text())
+    overlay = {"analysis": {"reference": {"bc": "dbc"}, "window": shipped["analysis"]["window"]}}
+    assert sweep.overlay_analysis_onto_preset(config, overlay, shipped) == ["analysis.reference"]
+    assert sweep.apply_preset(config)["analysis"]["reference"] == {"bc": "dbc"}
+    untouched = yaml.safe_load((ROOT / "config" / "sweep.yaml").read_text())
+    assert sweep.overlay_analysis_onto_preset(untouched, {"analysis": shipped["analysis"]},
+                                              shipped) == []
+    assert (sweep.apply_preset(untouched)["analysis"]["reference"]
+            == shipped["presets"]["default"]["analysis"]["reference"])
+
+
 def test_preset_axis_wins_over_inherited_fixed_key():
     cfg = _cfg(fixed={"bc": "dbc_all", "t_end": 1.0},
                presets={"default": {}, "p": {"axes": {"bc": ["dbc", "mdbc"]}, "fixed": {"t_end": 6.0}}},

@@ -50,6 +50,48 @@ def test_without_measurement_the_finest_run_is_the_reference(levels):
         w_star_by_hand(a.time.values, a.values, r.time.values, r.values))
 
 
+def test_configured_reference_is_the_finest_run_with_those_axis_values(levels):
+    """analysis.reference {bc: dbc, kappa: 1.2}: the reference is n_p 4, dbc, kappa 1.2, and the
+    other runs' W* are computed against that run (by hand), not against the grid's finest."""
+    tab = tables.table4(levels, reference={"bc": "dbc", "kappa": 1.2})
+    ref_rows = tab.frame[tab.frame["status"] == "reference"]
+    assert len(ref_rows) == 1
+    ref_row = ref_rows.iloc[0]
+    assert (ref_row["n_p"], ref_row["kappa"], ref_row["bc"]) == (4, 1.2, "dbc")
+    assert "analysis.reference" in tab.caption
+    row = tab.frame[(tab.frame["n_p"] == 4) & (tab.frame["kappa"] == 1.0)
+                    & (tab.frame["bc"] == "mdbc")].iloc[0]
+    a = levels.water_level.sel(n_p=4, kappa=1.0, bc="mdbc", gauge="P2")
+    r = levels.water_level.sel(n_p=4, kappa=1.2, bc="dbc", gauge="P2")
+    assert row["status"] == "ok"
+    assert row["P2 W*"] == pytest.approx(
+        w_star_by_hand(a.time.values, a.values, r.time.values, r.values))
+
+
+@pytest.mark.parametrize("reference, words", [
+    ({"bc": "dbcx"}, ["analysis.reference", "bc=dbcx", "runs with data"]),
+    ({"cfl": 0.2}, ["analysis.reference", "'cfl'", "run axes"]),
+])
+def test_a_reference_no_run_matches_is_an_error_naming_it(levels, reference, words):
+    with pytest.raises(ValueError) as err:
+        tables.table4(levels, reference=reference)
+    for word in words:
+        assert word in str(err.value)
+
+
+def test_a_dry_gauge_is_named_where_pearson_r_is_undefined(make_levels):
+    """A run whose level stays 0 at P3 has no spread there: r is NaN and a note says why."""
+    lv = make_levels()
+    lv["water_level"].loc[{"n_p": 2, "kappa": 1.0, "bc": "dbc", "gauge": "P3"}] = 0.0
+    tab = tables.table4(lv)
+    row = tab.frame[(tab.frame["n_p"] == 2) & (tab.frame["kappa"] == 1.0)
+                    & (tab.frame["bc"] == "dbc")].iloc[0]
+    assert np.isnan(row["P3 Pearson r"]) and np.isfinite(row["P3 W*"])
+    assert np.isfinite(row["P2 Pearson r"])
+    dry = [n for n in tab.notes if "constant over the window" in n]
+    assert len(dry) == 1 and "n_p=2" in dry[0] and "P3 = 0 m" in dry[0] and "P2" not in dry[0]
+
+
 def test_case_name_without_files_falls_back_with_a_note(levels, tmp_path):
     tab = tables.paper_table("table2", levels, obs="capasso2021", data_dir=tmp_path)
     assert any("capasso2021" in n for n in tab.notes)

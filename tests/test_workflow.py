@@ -137,10 +137,10 @@ def test_overlay_axes_and_exclude_apply_to_a_preset(stub):
     out = dry_run(work, {**base, "axes": {"alpha": [0.01, 0.02]}}, "--config", "preset=paper")
     assert job_counts(out)["run_point"] == 2 * 10
     assert any("alpha~0.02/" in r for r in run_outputs(out))
-    assert "Note: the overlay's axes.alpha applied to the grid of preset 'paper'" in out
-    out = dry_run(work, {**base, "exclude": [{"kappa": 1.2}]}, "--config", "preset=paper")
-    assert job_counts(out)["run_point"] == 5      # the paper's exclude stays, kappa 1.2 goes
-    assert not [r for r in run_outputs(out) if "kappa~1.2/" in r]
+    assert "Note: the overlay's axes.alpha applied to preset 'paper'" in out
+    out = dry_run(work, {**base, "exclude": [{"kappa": 1.0}]}, "--config", "preset=paper")
+    assert job_counts(out)["run_point"] == 5      # the paper's exclude stays, kappa 1.0 goes
+    assert not [r for r in run_outputs(out) if "kappa~1/" in r]
     out = failing(work, {**base, "exclude": [{"alpha": 0.01}]}, "--config", "preset=paper")
     assert "exclude[1].alpha: 'alpha' is not an axis of this sweep" in out
 
@@ -234,6 +234,12 @@ BAD_CONFIGS = [
     ("wrong-workflow-key-type", {"threads": "two"}, [], ["Error validating config file: threads:"]),
     ("unknown-preset", {}, ["--config", "preset=nope"], ["preset", "nope"]),
     ("n_p-and-dp-together", {"fixed": {"dp": 0.01}}, [], ["n_p", "not both"]),
+    ("reference-unknown-axis", {"analysis": {"reference": {"cfl": 0.2}}}, [],
+     ["analysis.reference: 'cfl' is not an axis", "axes: bc, kappa, n_p"]),
+    ("reference-unknown-value", {"analysis": {"reference": {"bc": "mdbcx"}}}, [],
+     ["analysis.reference.bc: 'mdbcx'", "values: dbc, mdbc"]),
+    ("reference-excluded", {"analysis": {"reference": {"bc": "mdbc", "n_p": 0.4}}}, [],
+     ["analysis.reference", "excluded"]),
 ]
 
 

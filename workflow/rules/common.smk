@@ -72,9 +72,10 @@ def apply_overlay_grid():
     shipped = shipped_config()
     overlay = getattr(getattr(workflow, "config_settings", None), "overwrite_config", None) or {}
     applied = sweeplib.overlay_grid_onto_preset(config, overlay, shipped)
+    applied += sweeplib.overlay_analysis_onto_preset(config, overlay, shipped)
     if applied:
         print(
-            f"Note: the overlay's {', '.join(applied)} applied to the grid of preset "
+            f"Note: the overlay's {', '.join(applied)} applied to preset "
             f"{config.get('preset')!r} (see config/README.md)",
             file=sys.stderr,
         )
@@ -225,12 +226,41 @@ def heatmap_axes():
     return order[:2] if len(order) >= 2 else None
 
 
+def reference_spec():
+    """analysis.reference checked against the grid: axis names, values, and a run that exists."""
+    spec = ANALYSIS.get("reference")
+    if not spec:
+        return None
+    if not isinstance(spec, dict):
+        stop_with(f"analysis.reference: {spec!r} is not a mapping of axis values "
+                  "(e.g. {bc: mdbc, kappa: 1.2}) or null")
+    for axis, value in spec.items():
+        if axis not in SWEEP.axes:
+            stop_with(f"analysis.reference: {axis!r} is not an axis of preset {SWEEP.preset!r} "
+                      f"(axes: {', '.join(SWEEP.axes)})")
+        if not any(_same_value(value, v) for v in SWEEP.axes[axis]):
+            stop_with(f"analysis.reference.{axis}: {value!r} is not a value of that axis "
+                      f"(values: {', '.join(str(v) for v in SWEEP.axes[axis])})")
+    if not any(all(_same_value(spec[a], p.values[a]) for a in spec) for p in SWEEP.points):
+        stop_with(f"analysis.reference: every grid point with {spec} is excluded by the sweep's "
+                  "exclude list, so there is no such run to compare with; change "
+                  "analysis.reference or the exclude list")
+    return dict(spec)
+
+
+def _same_value(a, b):
+    if isinstance(a, str) or isinstance(b, str):
+        return str(a) == str(b)
+    return abs(float(a) - float(b)) <= 1e-9 * max(abs(float(a)), abs(float(b)), 1e-12)
+
+
 def resolution_values():
     """How many particle spacings the sweep runs (its n_p or dp axis; 1 without one)."""
     return max([len(SWEEP.axes[a]) for a in ("n_p", "dp") if a in SWEEP.axes] or [1])
 
 
 HEATMAP_AXES = heatmap_axes()
+REFERENCE = reference_spec()
 TABLE_NAMES = ["table1", "table2", "table3", "table4"]
 if SWEEP.case == "spheric_test2":
     # Tables 1-3 pick Capasso et al.'s runs and gauges; Table 4 (every gauge, every run) is generic
@@ -270,6 +300,7 @@ def analysis_params():
         "window": ANALYSIS.get("window"),
         "h_still": ANALYSIS.get("h_still"),
         "heatmap_axes": HEATMAP_AXES,
+        "reference": REFERENCE,
         "tables": TABLE_NAMES,
         "fixed": {k: v for k, v in SWEEP.fixed.items() if k not in ("t_end", "output_interval")},
     }

@@ -25,6 +25,11 @@ def data_dir_or_none(params: dict):
     return params.get("data_dir") or None
 
 
+def reference_or_none(params: dict):
+    """analysis.reference (axis values of the reference run), or None: the finest run of all."""
+    return params.get("reference") or None
+
+
 def window_or_none(params: dict):
     w = params.get("window")
     return tuple(w) if w else None

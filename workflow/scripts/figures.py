@@ -13,7 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import data_dir_or_none, setup_logging, window_or_none  # noqa: E402
+from _common import data_dir_or_none, reference_or_none, setup_logging, window_or_none  # noqa: E402
 
 
 def main(smk) -> None:
@@ -33,11 +33,11 @@ def main(smk) -> None:
     if "wstar" in out.keys():
         x_axis, y_axis = p["heatmap_axes"]
         W.save_wstar_heatmap(smk.input.levels, out.wstar, x_axis, y_axis, obs=obs,
-                             window=window, data_dir=data_dir)
+                             window=window, data_dir=data_dir, reference=reference_or_none(p))
         log.info("wrote %s (%s x %s)", out.wstar, x_axis, y_axis)
     elif "convergence" in out.keys():
         W.save_convergence_figure(smk.input.levels, out.convergence, obs=obs, window=window,
-                                  data_dir=data_dir)
+                                  data_dir=data_dir, reference=reference_or_none(p))
         log.info("wrote %s", out.convergence)
     else:
         _level_pressure_force(smk, F, obs, window, data_dir, log)
@@ -46,7 +46,8 @@ def main(smk) -> None:
 def _level_pressure_force(smk, F, obs, window, data_dir, log) -> None:
     out, p = smk.output, smk.params.analysis
     paths = F.save_level_figures(smk.input.levels, out.levels, obs=obs, window=window,
-                                 prefix="levels", data_dir=data_dir)
+                                 prefix="levels", data_dir=data_dir,
+                                 reference=reference_or_none(p))
     p_obs = obs if "pressure" in getattr(obs, "data_vars", {}) else None
     paths.append(F.save_pressure_figure(smk.input.pressures, out.pressure, obs=p_obs,
                                         h_still=p.get("h_still"), window=window))

@@ -13,7 +13,7 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import data_dir_or_none, setup_logging, window_or_none  # noqa: E402
+from _common import data_dir_or_none, reference_or_none, setup_logging, window_or_none  # noqa: E402
 
 
 def main(smk) -> None:
@@ -40,7 +40,8 @@ def main(smk) -> None:
         ref_obs = obs
         if not isinstance(obs, str) and var not in obs:
             ref_obs = None  # no measured series for this quantity: finest run
-        ref, ref_desc, _, notes = resolve_reference(da, ref_obs, var, data_dir)
+        ref, ref_desc, _, notes = resolve_reference(da, ref_obs, var, data_dir,
+                                                    reference_or_none(p))
         for note in notes:
             log.info("%s: %s", var, note)
         for params, run in iter_runs(da):

@@ -79,6 +79,26 @@ def overlay_grid_onto_preset(config: dict, overlay: dict, shipped: dict) -> list
     return applied
 
 
+def overlay_analysis_onto_preset(config: dict, overlay: dict, shipped: dict) -> list[str]:
+    """Apply an overlay's top-level ``analysis`` keys over the selected preset's, in place.
+
+    A preset's mapping wins over the top level when the effective sweep is built, so without
+    this ``--config 'analysis={reference: null}'`` would be dropped for a preset that sets
+    ``analysis.reference`` itself. Keys whose overlay value equals the shipped top level's count
+    as the default sweep's and leave the preset alone. Returns what was applied, e.g.
+    ``["analysis.reference"]``.
+    """
+    name = config.get("preset", "default")
+    preset = (config.get("presets") or {}).get(name)
+    wanted, base = overlay.get("analysis"), shipped.get("analysis") or {}
+    if not isinstance(preset, dict) or not isinstance(wanted, dict):
+        return []
+    changed = {k: v for k, v in wanted.items() if k not in base or base[k] != v}
+    if changed:
+        preset["analysis"] = {**(preset.get("analysis") or {}), **copy.deepcopy(changed)}
+    return [f"analysis.{k}" for k in sorted(changed)]
+
+
 def _changed_axes(overlay_axes, shipped_axes) -> dict:
     if not isinstance(overlay_axes, dict):
         return {}

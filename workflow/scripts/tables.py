@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import data_dir_or_none, setup_logging, window_or_none  # noqa: E402
+from _common import data_dir_or_none, reference_or_none, setup_logging, window_or_none  # noqa: E402
 
 
 def to_html(table) -> str:
@@ -60,7 +60,8 @@ def main(smk) -> None:
 
     p = smk.params.analysis
     case, data_dir, window = p["case"], data_dir_or_none(p), window_or_none(p)
-    tables = T.paper_tables(smk.input.levels, obs=case, window=window, data_dir=data_dir)
+    tables = T.paper_tables(smk.input.levels, obs=case, window=window, data_dir=data_dir,
+                            reference=reference_or_none(p))
     if p.get("fixed"):       # settings every run shares (e.g. the thickened wall of mDBC), said once per table
         shared = ", ".join(f"{k} = {v}" for k, v in sorted(p["fixed"].items()))
         for table in tables.values():
