@@ -79,7 +79,7 @@ def levels_figure(levels, gauge: str, obs=None, runs=None, window=None, data_dir
     """
     da = as_dataarray(levels, "water_level")
     ref, ref_desc, ref_params, _ = resolve_reference(da, obs, "water_level", data_dir, reference)
-    fig = Figure(figsize=(7.0, 5.5), layout="constrained")
+    fig = Figure(figsize=(9.0, 5.5), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=[2.2, 1.0])
     has_ref = gauge in [str(g) for g in ref["gauge"].values]
     r = ref.sel(gauge=gauge) if has_ref else None
@@ -108,11 +108,19 @@ def levels_figure(levels, gauge: str, obs=None, runs=None, window=None, data_dir
 
 
 def _legend_reference_first(ax) -> None:
-    """Legend with the last-drawn (reference) line first."""
+    """Legend beside the axes (never over the data), the last-drawn (reference) line first."""
     handles, labels = ax.get_legend_handles_labels()
     if handles and handles[-1].get_zorder() == REFERENCE_ZORDER:
         handles, labels = handles[-1:] + handles[:-1], labels[-1:] + labels[:-1]
-    ax.legend(handles, labels, fontsize=6)
+    ax.legend(handles, labels, fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              borderaxespad=0.0)
+
+
+def _figure_legend(fig: Figure, ax) -> None:
+    """One legend for all panels, right of them (constrained layout makes room): inside a
+    panel it hid the data it names."""
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=6, loc="outside right upper")
 
 
 def save_level_figures(levels, out_dir, obs=None, runs=None, window=None, gauges=None,
@@ -141,7 +149,7 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     ref = as_dataarray(obs, "pressure") if obs is not None else None
     ncol = 2 if len(names) > 1 else 1
     nrow = -(-len(names) // ncol)
-    fig = Figure(figsize=(7.0, 2.2 * nrow + 0.6), layout="constrained")
+    fig = Figure(figsize=(9.0, 2.2 * nrow + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(nrow, ncol, sharex=True, squeeze=False)).ravel()
     run_list = _runs(da, runs)
     for ax, name in zip(axes, names):
@@ -165,7 +173,7 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
         ax.set_visible(False)
     for ax in axes[max(len(names) - ncol, 0):len(names)]:
         ax.set_xlabel("time [s]")
-    axes[0].legend(fontsize=6)
+    _figure_legend(fig, axes[0])
     return fig
 
 
@@ -173,7 +181,7 @@ def force_figure(forces, runs=None, window=None) -> Figure:
     """Total fluid force on the obstacle, x/y/z components, for several runs (paper Fig 12)."""
     da = as_dataarray(forces, "force")
     comps = [str(c) for c in da["component"].values]
-    fig = Figure(figsize=(7.0, 1.9 * len(comps) + 0.6), layout="constrained")
+    fig = Figure(figsize=(9.0, 1.9 * len(comps) + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(len(comps), 1, sharex=True, squeeze=False)).ravel()
     for params, run in _runs(da, runs):
         for ax, c in zip(axes, comps):
@@ -183,7 +191,7 @@ def force_figure(forces, runs=None, window=None) -> Figure:
         ax.set_ylabel(f"$F_{c}$ [N]")
         _xlim(ax, window)
     axes[-1].set_xlabel("time [s]")
-    axes[0].legend(fontsize=6)
+    _figure_legend(fig, axes[0])
     axes[0].set_title("total force of the fluid on the obstacle", fontsize=8)
     return fig
 

@@ -7,6 +7,7 @@ import xarray as xr
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from analysis import figures, wstar_figures
+from analysis.runs import iter_runs
 
 AXES = {"n_p": [2, 3], "bc": ["mdbc", "dbc"]}
 MISSING = [{"n_p": 2, "bc": "mdbc"}]  # three existing runs
@@ -109,7 +110,24 @@ def test_save_level_figures_png_300_dpi(make_levels, make_obs, tmp_path):
     paths = figures.save_level_figures(lv, tmp_path, obs=make_obs(gauges=("P1", "P2")))
     assert [p.name for p in paths] == ["levels_P1.png", "levels_P2.png"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["levels_P1.png", "levels_P2.png"]
-    assert png_size(paths[0]) == (round(7.0 * 300), round(5.5 * 300))
+    assert png_size(paths[0]) == (round(9.0 * 300), round(5.5 * 300))
+
+
+def _overlaps_a_panel(fig, legend) -> bool:
+    FigureCanvasAgg(fig).draw()
+    box = legend.get_window_extent()
+    return any(box.overlaps(ax.get_window_extent()) for ax in fig.axes if ax.get_visible())
+
+
+def test_legends_stand_beside_the_panels_not_on_the_data(make_levels, make_obs):
+    """The run legend used to sit inside the first panel and hide its lines."""
+    lv = make_levels(axes=AXES, gauges=("P1", "P2"), missing=MISSING)
+    fig = figures.levels_figure(lv, "P2", obs=make_obs(gauges=("P1", "P2")))
+    assert not _overlaps_a_panel(fig, fig.axes[0].get_legend())
+    da = sweep_of(make_levels, "pressure", "probe", ("A", "B", "C"), "Pa")
+    fig = figures.pressure_figure(da)
+    assert len(fig.legends) == 1 and not _overlaps_a_panel(fig, fig.legends[0])
+    assert len(fig.legends[0].get_texts()) == len(list(iter_runs(da)))
 
 
 def test_pressure_figure_with_hydrostatic_line(make_levels):
