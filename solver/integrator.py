@@ -76,15 +76,17 @@ def correct_boundary(n, s, mode, drho, dt, rho0):
 
 @njit(cache=True, parallel=True)
 def apply_no_penetration(n, s, corr, dt):
-    """After ``correct_fluid``: a particle with a no-penetration correction (corr[3] > 0, from
-    mdbc2.no_penetration_velocities) gets v^{n+1} = v^n + corr and r^{n+1} = r^n + dt v^{n+1}
-    instead (DualSPHysics v5.4 JSphCpu::ComputeSymplecticCorr, MDBC2_NoPen)."""
+    """After ``correct_fluid``: on each axis k where a particle has a no-penetration correction
+    (corr[k] != 0, from mdbc2.no_penetration_velocities), v_k^{n+1} = v_k^n + corr_k and
+    r_k^{n+1} = r_k^n + dt v_k^{n+1} replace the symplectic update; the other axes keep theirs,
+    acceleration included (DualSPHysics v5.4 JSphCpu::ComputeSymplecticCorrT, MDBC2_NoPen)."""
     for i in prange(n):
         if corr[3, i] > 0.0:
             for k in range(3):
-                v = s[SAVED + VX + k, i] + corr[k, i]
-                s[VX + k, i] = v
-                s[X + k, i] = s[SAVED + X + k, i] + dt * v
+                if corr[k, i] != 0.0:
+                    v = s[SAVED + VX + k, i] + corr[k, i]
+                    s[VX + k, i] = v
+                    s[X + k, i] = s[SAVED + X + k, i] + dt * v
 
 
 def gate_motion(acceleration: float, lift: float, t: float) -> tuple[float, float, float]:

@@ -205,24 +205,28 @@ def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, g, k, centre, det_min, dp, 
 @njit(cache=True, parallel=True)
 def no_penetration_velocities(nf, fs, bs, bmode, bstart, g, dp, rows_work, out):
     """The no-penetration correction of DualSPHysics v5.4 (MDBC2_NoPen; JSphCpu.cpp
-    InteractionForcesFluid, "No Penetration Correction") for every fluid particle, into
-    out[0:3] (the velocity correction [m/s]) and out[3] (the number of boundary particles that
-    asked for it; 0 = none).
+    InteractionForcesFluid, "No Penetration Correction", and ComputeNoPenVel) for every fluid
+    particle, into out[0:3] (the velocity correction per axis [m/s], 0 on an axis with no
+    request) and out[3] (the number of requests over the three axes; 0 = none).
 
     For each mDBC particle b of the first layer (ghost offset |x_g - x_b| < 1.75 dp) within
-    1.25 dp of fluid particle a, with unit normal n, normal distance d = n . (x_a - x_b) below
-    0.75 |x_g - x_b| and a approaching it ((v_a - v_wall) . n < 0):
-        dv_a -= (2.5 - 2 max(d / |x_g - x_b|, 0.25)) ((v_a - v_wall) . n) n,
-    averaged over those b.  The corrector then replaces a's velocity update (integrator.py,
+    1.25 dp of fluid particle a, with unit normal n and normal distance n . r_ab below
+    0.75 |x_g - x_b|, each axis c with |n_c| > 0.001 dp is treated on its own: where a approaches
+    the wall along that axis ((v_a - v_wall)_c n_c < 0) b asks for
+        dv_c = -(3 - 4 max(|r_c / n_c|, 0.25)) (v_a - v_wall)_c n_c^2,
+    and the requests are averaged per axis.  DualSPHysics compares |r_c / n_c|, a length in
+    metres, with 0.25 (and skips an axis where r_c n_c >= 0.75, also in metres); at the spacings
+    where the correction acts (|r| <= 1.25 dp, well below 0.25 m) the factor is 2 unless the
+    normal nearly lies in the wall's plane along c, so an approaching component is mirrored.  The
+    corrector then replaces the velocity update of each corrected axis only (integrator.py,
     ``apply_no_penetration``).  fs, bs: the float64 states at the corrector's evaluation.
     """
-    near, layer = 1.25 * dp, 1.75 * dp
+    near, layer, tiny = 1.25 * dp, 1.75 * dp, 0.001 * dp
     for i in prange(nf):
         rows = rows_work[numba.get_thread_id()]
         xi, yi, zi = fs[X, i], fs[Y, i], fs[Z, i]
         n = neighbour_rows(xi, yi, zi, g, rows)
-        cx = cy = cz = 0.0
-        count = 0.0
+        sx = sy = sz = cx = cy = cz = 0.0
         for r in range(n):
             for j in row_range(bstart[rows[r, 0]], bstart[rows[r, 1]]):
                 if bmode[j] != 1:
@@ -233,18 +237,24 @@ def no_penetration_velocities(nf, fs, bs, bmode, bstart, g, dp, rows_work, out):
                 gx, gy, gz = bs[GX, j], bs[GY, j], bs[GZ, j]
                 norm = math.sqrt(gx * gx + gy * gy + gz * gz)
                 nx, ny, nz = gx / norm, gy / norm, gz / norm
-                normal_dist = nx * rx + ny * ry + nz * rz
-                if not (normal_dist < 0.75 * norm and norm < layer):
+                if not (nx * rx + ny * ry + nz * rz < 0.75 * norm and norm < layer):
                     continue
-                vn = (fs[VX, i] - bs[VX, j]) * nx + (fs[VY, i] - bs[VY, j]) * ny + (fs[VZ, i] - bs[VZ, j]) * nz
-                if vn < 0.0:
-                    factor = 2.5 - 2.0 * max(normal_dist / norm, 0.25)
-                    cx -= factor * vn * nx
-                    cy -= factor * vn * ny
-                    cz -= factor * vn * nz
-                    count += 1.0
-        if count > 0.0:
-            out[0, i], out[1, i], out[2, i] = cx / count, cy / count, cz / count
-        else:
-            out[0, i] = out[1, i] = out[2, i] = 0.0
-        out[3, i] = count
+                dsx, dcx = _axis_request(fs[VX, i] - bs[VX, j], nx, rx, tiny)
+                dsy, dcy = _axis_request(fs[VY, i] - bs[VY, j], ny, ry, tiny)
+                dsz, dcz = _axis_request(fs[VZ, i] - bs[VZ, j], nz, rz, tiny)
+                sx, sy, sz, cx, cy, cz = sx + dsx, sy + dsy, sz + dsz, cx + dcx, cy + dcy, cz + dcz
+        out[0, i] = sx / cx if cx > 0.0 else 0.0
+        out[1, i] = sy / cy if cy > 0.0 else 0.0
+        out[2, i] = sz / cz if cz > 0.0 else 0.0
+        out[3, i] = cx + cy + cz
+
+
+@njit(cache=True, inline="always")
+def _axis_request(dv, nc, rc, tiny):
+    """One boundary particle's no-penetration request on one axis: (dv_c, 1) or (0, 0)
+    (DualSPHysics v5.4 JSphCpu.cpp ComputeNoPenVel; see ``no_penetration_velocities``).
+    dv: (v_a - v_wall)_c [m/s]; nc: the unit normal's component; rc: (x_a - x_b)_c [m]."""
+    if rc * nc < 0.75 and abs(nc) > tiny and dv * nc < 0.0:
+        factor = 3.0 - 4.0 * max(abs(rc / nc), 0.25)
+        return -factor * dv * nc * nc, 1.0
+    return 0.0, 0.0

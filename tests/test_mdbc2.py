@@ -114,16 +114,18 @@ def test_no_slip_wall_drags_the_flow_and_free_slip_does_not():
 
 
 def test_no_penetration_correction_follows_dualsphysics_formula(noslip):
-    """A fluid particle dp/2 above the floor's first layer, moving down at w: every first-layer
-    particle within 1.25 dp asks for dv = -(2.5 - 2 max(d/|x_g - x_b|, 0.25)) (v . n) n with
-    d = dp/2 and |x_g - x_b| = dp, so dv = 1.5 w upward; moving up it asks for nothing."""
+    """A fluid particle dp/2 above the floor's first layer, moving down at w and along the floor
+    at u: every first-layer particle within 1.25 dp (unit normal +z) asks, on the z axis only,
+    for dv_z = -(3 - 4 max(|r_z / n_z|, 0.25)) v_z n_z^2 = 2 w (|r_z| = dp/2 < 0.25 m: factor 2,
+    DualSPHysics v5.4 ComputeNoPenVel), so the approaching component is mirrored; nothing on x,
+    where the particle does not approach a wall; moving up it asks for nothing."""
     sim, dp = noslip, noslip.case["dp"]
     sim.fs[VX:VZ + 1, : sim.nf] = 0.0
     i = int(np.argmin(np.hypot(sim.fs[X, : sim.nf] - 0.045, sim.fs[Y, : sim.nf] - 0.045) + sim.fs[Z, : sim.nf]))
     sim.fs[X:Z + 1, i] = (0.045, 0.045, 0.0)      # above the boundary particle at (0.045, 0.045, -dp/2)
     corr = np.zeros((4, sim.nf))
-    for w, expected, asked in ((0.2, 1.5 * 0.2, True), (-0.2, 0.0, False)):
-        sim.fs[VZ, i] = -w
+    for w, expected, asked in ((0.2, 2.0 * 0.2, True), (-0.2, 0.0, False)):
+        sim.fs[VX, i], sim.fs[VZ, i] = 0.3, -w
         sim._sort()
         j = int(np.argmin(np.abs(sim.fs[X, : sim.nf] - 0.045) + np.abs(sim.fs[Y, : sim.nf] - 0.045)
                           + np.abs(sim.fs[Z, : sim.nf])))
@@ -135,15 +137,17 @@ def test_no_penetration_correction_follows_dualsphysics_formula(noslip):
         assert np.all(corr[3, others] == 0)            # particles at rest ask for nothing
 
 
-def test_no_penetration_replaces_the_velocity_update():
+def test_no_penetration_replaces_only_the_corrected_axes():
+    """Axis z corrected: v_z = v_z^n + dv_z, z = z^n + dt v_z; x and y keep what correct_fluid
+    wrote (their accelerations), as in DualSPHysics' ComputeSymplecticCorrT."""
     s = np.zeros((FLUID_ROWS, 2))
     s[SAVED + X:SAVED + Z + 1] = [[0.0, 1.0], [0.0, 1.0], [0.01, 0.5]]
     s[SAVED + VX:SAVED + VZ + 1] = [[0.1, 0.1], [0.0, 0.0], [-0.2, -0.2]]
     s[X:VZ + 1] = 7.0                               # what correct_fluid wrote: overwritten where asked
     corr = np.array([[0.0, 0.0], [0.0, 0.0], [0.3, 0.0], [2.0, 0.0]])
     integrator.apply_no_penetration(2, s, corr, 1e-3)
-    np.testing.assert_allclose(s[VX:VZ + 1, 0], [0.1, 0.0, 0.1])
-    np.testing.assert_allclose(s[X:Z + 1, 0], [1e-4, 0.0, 0.01 + 1e-4])
+    np.testing.assert_allclose(s[[X, Y, VX, VX + 1], 0], 7.0)
+    assert s[VZ, 0] == pytest.approx(0.1) and s[Z, 0] == pytest.approx(0.01 + 1e-4)
     assert np.all(s[X:VZ + 1, 1] == 7.0)
 
 
