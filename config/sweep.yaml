@@ -115,7 +115,7 @@ presets:
       ref_particles: 3.1e+4      # measured: 6,804 fluid + 24,354 boundary at dp 0.047 m (lattice solids)
       ref_boundary_particles: 2.43e+4
       ref_dt: 3.6e-4             # [s] mean CFL step of the 6 s run at dp 0.047 m (16,646 steps)
-      particle_steps_per_s_per_thread: 6.9e+5   # 0-1.5 s window: 1.105e6 particle-steps/s on 2 threads (11754a8)
+      particle_steps_per_s_per_thread: 8.5e+5   # 0-1.5 s window: 1.359e6 particle-steps/s on 2 threads (c81adf4) / (2 x 0.8)
 
 # --- where things go (relative to the working directory; {preset} and {case} are filled in)
 results_dir: results/{preset}
