@@ -116,7 +116,8 @@ def paper_table(name: str, levels, obs=None, window=None, spec: Mapping | None =
     """
     da = as_dataarray(levels, "water_level")
     spec = dict(spec or ROLE_SPECS[name](da))
-    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir, reference)
+    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir,
+                                                            reference)
     rows = []
     for run_spec in spec["runs"]:
         loose = unconstrained_keys(da, run_spec)
@@ -152,7 +153,8 @@ def table4(levels, obs=None, window=None, data_dir=None, ran: xr.DataArray | Non
     gets a row with status ``missing``.
     """
     da = as_dataarray(levels, "water_level")
-    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir, reference)
+    ref_da, ref_desc, ref_params, notes = resolve_reference(da, obs, "water_level", data_dir,
+                                                            reference)
     stations = [str(g) for g in da["gauge"].values]
     rows = []
     axes = run_axes(da)

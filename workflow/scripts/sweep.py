@@ -31,7 +31,8 @@ import yaml
 
 # the formatting of values and the preset overlay live in their own modules; their names stay
 # importable from here (tests, common.smk and combine.py use sweep.<name>)
-from presets import apply_preset, overlay_analysis_onto_preset, overlay_grid_onto_preset  # noqa: E402,F401,E501
+from presets import (  # noqa: E402,F401
+    apply_preset, overlay_analysis_onto_preset, overlay_grid_onto_preset)
 from sweep_values import (RESOLUTION_AXIS, SweepConfigError, dp_from_n_p, flatten,  # noqa: E402,F401
                           format_cli, format_label, lookup)
 from sweep_values import value_kind as _kind  # noqa: E402
