@@ -145,6 +145,15 @@ def test_overlay_axes_and_exclude_apply_to_a_preset(stub):
     assert "exclude[1].alpha: 'alpha' is not an axis of this sweep" in out
 
 
+def test_the_presets_reference_gives_way_when_an_overlay_changes_the_grid(stub):
+    """The default preset compares with mDBC at kappa 1.2; an overlay that sweeps kappa 1.0 only
+    must still run (against the grid's finest run), with a note, not stop on a key it never set."""
+    work, base = stub
+    out = dry_run(work, {**base, "axes": {"kappa": [1.0]}})
+    assert job_counts(out)["run_point"] >= 1
+    assert "Note: the preset's analysis.reference.kappa: 1.2 is not a value of that axis" in out
+
+
 def test_a_bad_fixed_value_is_reported_once_without_traceback(tmp_path):
     out = failing(tmp_path, {"fixed": {"cfl": -0.2}})
     assert out.count("cfl=-0.2: must be > 0.0") == 1, out

@@ -227,25 +227,50 @@ def heatmap_axes():
 
 
 def reference_spec():
-    """analysis.reference checked against the grid: axis names, values, and a run that exists."""
+    """analysis.reference checked against the grid: axis names, values, and a run that exists.
+
+    A reference the user set (in an overlay) that does not fit the grid stops the workflow; the
+    shipped preset's reference, on a grid an overlay changed so that it no longer fits (say
+    `axes: {kappa: [1.0]}`), gives way to the finest run of the grid, with a note.
+    """
     spec = ANALYSIS.get("reference")
     if not spec:
         return None
     if not isinstance(spec, dict):
         stop_with(f"analysis.reference: {spec!r} is not a mapping of axis values "
                   "(e.g. {bc: mdbc, kappa: 1.2}) or null")
+    problem = _reference_problem(spec)
+    if problem is None:
+        return dict(spec)
+    if _user_set_reference():
+        stop_with(problem)
+    print(f"Note: the preset's {problem}; runs are compared with the finest run of the grid "
+          "instead (config/README.md)", file=sys.stderr)
+    return None
+
+
+def _reference_problem(spec):
+    """Why ``spec`` names no run of the grid, or None when it does."""
     for axis, value in spec.items():
         if axis not in SWEEP.axes:
-            stop_with(f"analysis.reference: {axis!r} is not an axis of preset {SWEEP.preset!r} "
-                      f"(axes: {', '.join(SWEEP.axes)})")
+            return (f"analysis.reference: {axis!r} is not an axis of preset {SWEEP.preset!r} "
+                    f"(axes: {', '.join(SWEEP.axes)})")
         if not any(_same_value(value, v) for v in SWEEP.axes[axis]):
-            stop_with(f"analysis.reference.{axis}: {value!r} is not a value of that axis "
-                      f"(values: {', '.join(str(v) for v in SWEEP.axes[axis])})")
+            return (f"analysis.reference.{axis}: {value!r} is not a value of that axis "
+                    f"(values: {', '.join(str(v) for v in SWEEP.axes[axis])})")
     if not any(all(_same_value(spec[a], p.values[a]) for a in spec) for p in SWEEP.points):
-        stop_with(f"analysis.reference: every grid point with {spec} is excluded by the sweep's "
-                  "exclude list, so there is no such run to compare with; change "
-                  "analysis.reference or the exclude list")
-    return dict(spec)
+        return (f"analysis.reference: every grid point with {spec} is excluded by the sweep's "
+                "exclude list, so there is no such run to compare with; change "
+                "analysis.reference or the exclude list")
+    return None
+
+
+def _user_set_reference():
+    """Whether --configfile/--config set analysis.reference (top level or in the preset)."""
+    overlay = getattr(getattr(workflow, "config_settings", None), "overwrite_config", None) or {}
+    preset = ((overlay.get("presets") or {}).get(SWEEP.preset) or {})
+    return any("reference" in (d.get("analysis") or {}) for d in (overlay, preset)
+               if isinstance(d, dict) and isinstance(d.get("analysis") or {}, dict))
 
 
 def _same_value(a, b):
