@@ -239,7 +239,7 @@ def reference_spec():
     if not isinstance(spec, dict):
         stop_with(f"analysis.reference: {spec!r} is not a mapping of axis values "
                   "(e.g. {bc: mdbc, kappa: 1.2}) or null")
-    problem = _reference_problem(spec)
+    problem = sweeplib.reference_problem(SWEEP, spec)
     if problem is None:
         return dict(spec)
     if _user_set_reference():
@@ -249,34 +249,12 @@ def reference_spec():
     return None
 
 
-def _reference_problem(spec):
-    """Why ``spec`` names no run of the grid, or None when it does."""
-    for axis, value in spec.items():
-        if axis not in SWEEP.axes:
-            return (f"analysis.reference: {axis!r} is not an axis of preset {SWEEP.preset!r} "
-                    f"(axes: {', '.join(SWEEP.axes)})")
-        if not any(_same_value(value, v) for v in SWEEP.axes[axis]):
-            return (f"analysis.reference.{axis}: {value!r} is not a value of that axis "
-                    f"(values: {', '.join(str(v) for v in SWEEP.axes[axis])})")
-    if not any(all(_same_value(spec[a], p.values[a]) for a in spec) for p in SWEEP.points):
-        return (f"analysis.reference: every grid point with {spec} is excluded by the sweep's "
-                "exclude list, so there is no such run to compare with; change "
-                "analysis.reference or the exclude list")
-    return None
-
-
 def _user_set_reference():
     """Whether --configfile/--config set analysis.reference (top level or in the preset)."""
     overlay = getattr(getattr(workflow, "config_settings", None), "overwrite_config", None) or {}
     preset = ((overlay.get("presets") or {}).get(SWEEP.preset) or {})
     return any("reference" in (d.get("analysis") or {}) for d in (overlay, preset)
                if isinstance(d, dict) and isinstance(d.get("analysis") or {}, dict))
-
-
-def _same_value(a, b):
-    if isinstance(a, str) or isinstance(b, str):
-        return str(a) == str(b)
-    return abs(float(a) - float(b)) <= 1e-9 * max(abs(float(a)), abs(float(b)), 1e-12)
 
 
 def resolution_values():

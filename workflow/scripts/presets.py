@@ -67,7 +67,7 @@ def overlay_grid_onto_preset(config: dict, overlay: dict, shipped: dict) -> list
     name = config.get("preset", "default")
     preset = (config.get("presets") or {}).get(name) or {}
     applied = []
-    axes = _changed_axes(overlay.get("axes"), shipped.get("axes"))
+    axes = _changed(overlay.get("axes"), shipped.get("axes"))
     if axes and isinstance(preset.get("axes"), dict):
         preset["axes"] = {**preset["axes"], **axes}
         applied += [f"axes.{k}" for k in sorted(axes)]
@@ -90,20 +90,20 @@ def overlay_analysis_onto_preset(config: dict, overlay: dict, shipped: dict) -> 
     """
     name = config.get("preset", "default")
     preset = (config.get("presets") or {}).get(name)
-    wanted, base = overlay.get("analysis"), shipped.get("analysis") or {}
-    if not isinstance(preset, dict) or not isinstance(wanted, dict):
+    if not isinstance(preset, dict):
         return []
-    changed = {k: v for k, v in wanted.items() if k not in base or base[k] != v}
+    changed = _changed(overlay.get("analysis"), shipped.get("analysis"))
     if changed:
         preset["analysis"] = {**(preset.get("analysis") or {}), **copy.deepcopy(changed)}
     return [f"analysis.{k}" for k in sorted(changed)]
 
 
-def _changed_axes(overlay_axes, shipped_axes) -> dict:
-    if not isinstance(overlay_axes, dict):
+def _changed(overlay_map, shipped_map) -> dict:
+    """The overlay's entries that the shipped top level does not have with the same value."""
+    if not isinstance(overlay_map, dict):
         return {}
-    shipped_axes = shipped_axes if isinstance(shipped_axes, dict) else {}
-    return {k: v for k, v in overlay_axes.items() if k not in shipped_axes or shipped_axes[k] != v}
+    shipped_map = shipped_map if isinstance(shipped_map, dict) else {}
+    return {k: v for k, v in overlay_map.items() if k not in shipped_map or shipped_map[k] != v}
 
 
 def _as_list(value) -> list:

@@ -302,6 +302,25 @@ def _fitting_shipped_entries(exclude: list, axes: dict, shipped: list) -> list:
     return kept
 
 
+def reference_problem(sweep: Sweep, spec: dict) -> str | None:
+    """Why ``analysis.reference`` (axis -> value) names no run of the grid, or None when it does.
+
+    The same value rule as the exclude entries (``_same``): every key an axis, every value among
+    the axis's, and at least one grid point left with those values."""
+    for axis, value in spec.items():
+        if axis not in sweep.axes:
+            return (f"analysis.reference: {axis!r} is not an axis of preset {sweep.preset!r} "
+                    f"(axes: {', '.join(sweep.axes)})")
+        if not any(_same(value, v) for v in sweep.axes[axis]):
+            return (f"analysis.reference.{axis}: {value!r} is not a value of that axis "
+                    f"(values: {', '.join(str(v) for v in sweep.axes[axis])})")
+    if not any(_matches(p.values, spec) for p in sweep.points):
+        return (f"analysis.reference: every grid point with {spec} is excluded by the sweep's "
+                "exclude list, so there is no such run to compare with; change "
+                "analysis.reference or the exclude list")
+    return None
+
+
 def _check_exclude(exclude: list, axes: dict, where: str) -> None:
     """Every exclude entry names axes of the sweep and values among theirs."""
     for i, entry in enumerate(exclude):
