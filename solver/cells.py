@@ -1,4 +1,4 @@
-"""Cell-linked lists: a uniform grid of cells of side 2h / CELL_DIVISIONS, particles reordered by cell.
+"""Cell-linked lists: a uniform grid of cells of side 2h / CELL_DIVISIONS (narrower in x), particles reordered by cell.
 
 Monaghan & Lattanzio 1985 (linked lists); Dominguez et al. 2011, Int. J. Numer. Meth. Fluids 67,
 2026 (cell-sorted arrays as in DualSPHysics).  Cell c = cx + nx (cy + ny cz).
@@ -12,8 +12,12 @@ x to the cells that do), the checked volume shrinks towards the sphere, but a pa
 16-lane vectors the rows of h-cells are one or two vectors long, so those reductions cost more
 than the extra candidates of 2h-cells: D is 2 for AVX2 and 1 for AVX-512 (vector_width.py).
 
-``CELL_DIVISIONS`` padding cells on every side let the stencil run without bounds checks, and the
-cells of one x-row are contiguous in the sorted arrays, so one row is one index range.
+In x the cells are ``X_SPLIT`` times narrower still.  The cells of one x-row are contiguous in the
+sorted arrays, so one row is one index range, and with narrow x-cells that range is trimmed to
+within a fraction of a cell of the support instead of whole cells: a row of 2h-cells spans 6h
+untrimmed, and 4h plus h/2 trimmed (measured: about 1.2 x faster pair loops, docs/performance.md
+item 11).  One support radius of padding cells on every side lets the stencil run without bounds
+checks.
 Particles outside the grid, or flagged invalid, go to a last "excluded" bin.
 """
 from __future__ import annotations
@@ -33,6 +37,10 @@ from .vector_width import FLOAT32_LANES
 CELL_DIVISIONS = 1 if FLOAT32_LANES >= 16 else 2
 # most stencil rows a point can have: (2 D + 1)^2
 MAX_ROWS = (2 * CELL_DIVISIONS + 1) ** 2
+# cells in x per cell side in y and z: the particles of a stencil row (fixed y, z) are contiguous
+# and sorted by x in steps of this fraction of a cell, so a row is trimmed in x to within a
+# fraction of the support instead of whole cells (docs/performance.md, item 11; measured)
+X_SPLIT = 4
 
 
 
@@ -47,21 +55,24 @@ def row_range(lo, hi):
     return range(np.uint64(lo), np.uint64(hi))
 
 class GridArgs(NamedTuple):
-    """The grid as the compiled loops see it (one argument instead of nine)."""
+    """The grid as the compiled loops see it (one argument instead of ten)."""
 
     ox: float          # origin of the region that holds particles [m]
     oy: float
     oz: float
-    inv_size: float    # 1 / cell side [1/m]
+    inv_size: float    # 1 / cell side in y and z [1/m]
+    inv_size_x: float  # 1 / cell side in x [1/m]: X_SPLIT times inv_size
     nx: int            # cells per axis, padding included
     ny: int
     nz: int
-    pad: int           # padding cells per side = cells per support radius 2h
+    pad: int           # padding cells per side in y and z = cells per support radius 2h
+    pad_x: int         # padding cells per side in x = pad * X_SPLIT
 
 
 @dataclass(frozen=True)
 class Grid:
-    """Uniform cell grid; cell (cx, cy, cz) covers origin + (c - pad) * size ... origin + (c - pad + 1) * size."""
+    """Uniform cell grid, finer in x: cell (cx, cy, cz) covers origin + (c - pad) * side ...
+    origin + (c - pad + 1) * side per axis, with side = size / x_split in x and size in y, z."""
 
     origin: tuple[float, float, float]
     size: float
@@ -69,38 +80,54 @@ class Grid:
     ny: int
     nz: int
     pad: int = CELL_DIVISIONS
+    x_split: int = X_SPLIT
 
     @property
     def ncells(self) -> int:
         return self.nx * self.ny * self.nz
 
     @property
+    def sides(self) -> tuple[float, float, float]:
+        """Cell side per axis [m]."""
+        return self.size / self.x_split, self.size, self.size
+
+    @property
+    def pads(self) -> tuple[int, int, int]:
+        """Padding cells per side, per axis."""
+        return self.pad * self.x_split, self.pad, self.pad
+
+    @property
     def upper(self) -> tuple[float, float, float]:
         """Upper corner of the region that holds particles [m]."""
-        return tuple(o + (n - 2 * self.pad) * self.size for o, n in zip(self.origin, (self.nx, self.ny, self.nz)))
+        return tuple(o + (n - 2 * p) * s for o, n, p, s in zip(self.origin, (self.nx, self.ny, self.nz),
+                                                                 self.pads, self.sides))
 
     def args(self) -> GridArgs:
         return GridArgs(self.origin[0], self.origin[1], self.origin[2], 1.0 / self.size,
-                        self.nx, self.ny, self.nz, self.pad)
+                        self.x_split / self.size, self.nx, self.ny, self.nz, self.pad, self.pad * self.x_split)
 
 
-def make_grid(lower: np.ndarray, upper: np.ndarray, support: float, divisions: int = CELL_DIVISIONS) -> Grid:
-    """Grid covering [lower, upper] with cells of side support / divisions, plus `divisions` padding cells per side."""
+def make_grid(lower: np.ndarray, upper: np.ndarray, support: float, divisions: int = CELL_DIVISIONS,
+              x_split: int = X_SPLIT) -> Grid:
+    """Grid covering [lower, upper] with cells of side support / divisions (in x a further
+    x_split times finer), plus one support radius of padding cells on every side."""
     size = support / divisions
-    counts = [max(1, math.ceil((u - lo) / size)) + 2 * divisions for lo, u in zip(lower, upper)]
-    return Grid(tuple(float(v) for v in lower), float(size), *counts, pad=divisions)
+    sides = (size / x_split, size, size)
+    pads = (divisions * x_split, divisions, divisions)
+    counts = [max(1, math.ceil((u - lo) / s)) + 2 * p for lo, u, s, p in zip(lower, upper, sides, pads)]
+    return Grid(tuple(float(v) for v in lower), float(size), *counts, pad=divisions, x_split=x_split)
 
 
 @njit(cache=True, inline="always")
 def cell_of(x, y, z, g):
     """Cell index of a point, or -1 outside the region that holds particles."""
-    fx = (x - g.ox) * g.inv_size
+    fx = (x - g.ox) * g.inv_size_x
     fy = (y - g.oy) * g.inv_size
     fz = (z - g.oz) * g.inv_size
-    inner = g.nx - 2 * g.pad, g.ny - 2 * g.pad, g.nz - 2 * g.pad
+    inner = g.nx - 2 * g.pad_x, g.ny - 2 * g.pad, g.nz - 2 * g.pad
     if fx < 0.0 or fx >= inner[0] or fy < 0.0 or fy >= inner[1] or fz < 0.0 or fz >= inner[2]:
         return -1
-    return (int(fx) + g.pad) + g.nx * ((int(fy) + g.pad) + g.ny * (int(fz) + g.pad))
+    return (int(fx) + g.pad_x) + g.nx * ((int(fy) + g.pad) + g.ny * (int(fz) + g.pad))
 
 
 @njit(cache=True, inline="always")
@@ -114,16 +141,18 @@ def neighbour_rows(x, y, z, g, rows):
     """The index ranges of cells that may hold neighbours within 2h of a point; returns their count.
 
     rows[k, 0] .. rows[k, 1] - 1 are the cells of row k: a row (fixed cy, cz) is skipped when it lies
-    2h or more from the point, and trimmed in x to the cells that come within 2h.  A point outside the
-    grid has no rows.  Every pair loop uses this one stencil (a superset: pairs still test r < 2h).
+    2h or more from the point, and trimmed in x to the (fine, X_SPLIT per y-z side) cells that come
+    within 2h.  A point outside the grid has no rows.  Every pair loop uses this one stencil (a
+    superset: pairs still test r < 2h).
     """
     if cell_of(x, y, z, g) < 0:
         return 0
-    fx = (x - g.ox) * g.inv_size + g.pad
+    fx = (x - g.ox) * g.inv_size_x + g.pad_x
     fy = (y - g.oy) * g.inv_size + g.pad
     fz = (z - g.oz) * g.inv_size + g.pad
     cx, cy, cz = int(fx), int(fy), int(fz)
-    reach2 = float(g.pad * g.pad)        # (2h in cell units)^2
+    reach2 = float(g.pad * g.pad)        # (2h in y-z cell units)^2
+    to_x = g.inv_size_x / g.inv_size     # y-z cell units -> x cell units
     n = 0
     for kz in range(cz - g.pad, cz + g.pad + 1):
         gz = _gap(kz, fz)
@@ -132,9 +161,9 @@ def neighbour_rows(x, y, z, g, rows):
             rest = reach2 - gz * gz - gy * gy
             if rest <= 0.0:
                 continue
-            half = math.sqrt(rest)
-            lo = max(int(fx - half), cx - g.pad)
-            hi = min(int(fx + half), cx + g.pad)
+            half = math.sqrt(rest) * to_x
+            lo = max(int(fx - half), cx - g.pad_x)
+            hi = min(int(fx + half), cx + g.pad_x)
             base = (kz * g.ny + ky) * g.nx
             rows[n, 0] = base + lo
             rows[n, 1] = base + hi + 1
@@ -144,15 +173,13 @@ def neighbour_rows(x, y, z, g, rows):
 
 @njit(cache=True, inline="always")
 def count_in_box(c, start, g):
-    """Particles (of the set whose cell starts are `start`) in the (2 pad + 1)^3 cells around cell c.
-
-    A cheap superset test, no square roots: used to skip particles with nothing near them.
-    """
+    """Particles (of the set whose cell starts are `start`) in the cells within one support radius
+    per axis around cell c: a cheap superset test, no square roots, to skip particles with nothing near."""
     total = 0
     for kz in range(-g.pad, g.pad + 1):
         for ky in range(-g.pad, g.pad + 1):
             base = c + (kz * g.ny + ky) * g.nx
-            total += start[base + g.pad + 1] - start[base - g.pad]
+            total += start[base + g.pad_x + 1] - start[base - g.pad_x]
     return total
 
 

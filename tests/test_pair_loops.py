@@ -46,6 +46,30 @@ def test_stencil_finds_every_pair_within_2h():
     assert found == expected
 
 
+def test_stencil_rows_are_trimmed_in_x_to_the_support():
+    """Every candidate a row offers lies within 2h of the point in x, plus one narrow x-cell
+    (2h / X_SPLIT with 2h-cells): the trimming that makes the pair loops cheaper
+    (docs/performance.md item 11).  Rows of whole cells would offer candidates up to 4h away."""
+    rng = np.random.default_rng(2)
+    h = 0.02
+    pts = rng.uniform(0.0, 0.3, size=(3000, 3))
+    grid = cells.make_grid(np.zeros(3), np.full(3, 0.3), 2.0 * h)
+    data = np.vstack([pts.T, np.full(len(pts), 1000.0)])
+    cl = cells.CellList(grid, len(pts))
+    sorted_ = np.empty_like(data)
+    cl.sort(data, sorted_, len(pts), 3, (0.0, np.inf))
+    x_cell = grid.sides[0]
+    rows = np.zeros((cells.MAX_ROWS, 2), np.int64)
+    farthest = 0.0
+    for p in rng.uniform(0.05, 0.25, size=(50, 3)):
+        n = cells.neighbour_rows(p[0], p[1], p[2], grid.args(), rows)
+        for lo, hi in rows[:n]:
+            cand = sorted_[0, cl.start[lo]:cl.start[hi]]
+            if cand.size:
+                farthest = max(farthest, float(np.abs(cand - p[0]).max()))
+    assert 2.0 * h < farthest <= 2.0 * h + x_cell
+
+
 def _perturbed(overrides):
     """The hydrostatic box with fluid positions, velocities and densities stirred (every term active)."""
     sim = Simulation(load_case(CASE, overrides + ["threads=1"]))
