@@ -140,6 +140,17 @@ def record_excluded(sim, active: int) -> None:
         kind="excluded", step=sim.steps, time=sim.t, particle=pid, position=p)
 
 
+def check_boundary_rates(sim, beyond: int) -> None:
+    """Raise PhysicsError when boundary density rates left the fixed-point range of
+    interaction.collect_boundary_rates (about 1e3 rho0 c0 / h): the flow has broken down."""
+    if beyond == 0:
+        return
+    raise PhysicsError(
+        f"{beyond} boundary density rate(s) beyond the fixed-point range (|d rho/dt| > "
+        f"{2.0**62 * sim._rate_quantum:.3g} kg/(m^3 s)) {_where(sim)}",
+        kind="nonfinite", step=sim.steps, time=sim.t)
+
+
 def check_time_step(sim, dt: float) -> None:
     """Raise PhysicsError when the CFL step is not finite or below dt_min, naming the limiting particle."""
     if math.isfinite(dt) and dt >= sim.dt_min:

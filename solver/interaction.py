@@ -1,12 +1,14 @@
 """The pair loops: rates of change of velocity and density for fluid and boundary particles.
 
-Gather form (docs/performance.md): each particle sums its neighbours into local variables and
-writes once, so the loops run in parallel with ``prange``, need no atomics, and give every
+Gather form (docs/performance.md): each fluid particle sums its neighbours into local variables
+and writes once, so the loop runs in parallel with ``prange``, needs no atomics, and gives every
 particle the same sums for any thread count.  Fluid particles see fluid and boundary neighbours;
 boundary particles see fluid neighbours only (DBC, Crespo et al. 2007, Comput. Mater. Contin. 5,
-173), and only those with fluid near them are visited (``active_boundary``), so that the threads
-share the work evenly.  The pair arithmetic is single precision, the sums per particle double
-(single.py, docs/performance.md).
+173).  A fluid-boundary pair is computed once, by the fluid particle, which also gives the
+boundary particle its half (the DBC density rate) as an integer fixed-point sum per thread;
+integer sums do not depend on their order, so these rates too are the same for any thread count
+(``collect_boundary_rates``).  The pair arithmetic is single precision, the sums per particle
+double (single.py, docs/performance.md).
 
 Equations (docs/physics.md sections 4-5; Monaghan 1992, 2005):
   d rho_a/dt = sum_b m_b v_ab . grad_a W_ab [rho_a/rho_b] + D_a  (continuity + density diffusion)
@@ -20,9 +22,9 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .cells import MAX_ROWS, cell_of, count_in_box, neighbour_rows, row_range
+from .cells import MAX_ROWS, neighbour_rows, row_range
 from .kernel import wendland_grad_factor_unchecked
-from .single import candidates
+from .single import LANES, candidates
 from .state import AX, AY, AZ, DRHO, VISC_DT, X, Y, Z
 from .simd import FOUR, HALF, ONE, R2_MIN, TWO, ZERO, fmax
 from .pairs import (approach_rate, artificial_viscosity, continuity_term, density_diffusion, hydrostatic_difference,
@@ -49,7 +51,7 @@ def _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k):
 
 
 @njit(cache=True, inline="always")
-def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall):
+def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, b_term):
     """The sums (ax, ay, az, drho, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
     within 2h; count is the number of neighbours.
 
@@ -64,6 +66,8 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall):
     time-step term see b's viscous velocity b.tv*, the continuity term b's velocity (DualSPHysics
     v5.4 mDBC2, JSphCpu.cpp InteractionForcesFluid: tangenvel and motionvel; without mDBC2 both
     are the wall's velocity).  The parity options (parity.py) enter as 0/1 factors of k.
+    With ``wall``, each neighbour b also gets its DBC density rate from particle a, the pair's
+    other half, written into ``b_term[j]`` (float32 scratch; ``_add_fixed_point`` adds it up).
     """
     support2 = FOUR * k.h * k.h
     inv_h = ONE / k.h
@@ -79,6 +83,9 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall):
         inv_rhoj = b.inv_rho[j]
         inv_d2 = inverse_distance2(r2, k.eta2)
         sdrho += continuity_term(k.mass * (k.cont_one + ratio_i * inv_rhoj), vdotr, f)
+        if wall:           # DBC: d rho_b/dt += m_a v_ba . grad_b W_ba [rho_b / rho_a] (= v_ab . r_ab F)
+            term = continuity_term(k.mass * (k.cont_one + k.cont_ratio * (k.rho0 + ej) * inv_rhoi), vdotr, f)
+            b_term[j] = term
         if diffusion:      # rho_a - rho_b = excess_a - excess_b
             rho_h = hydrostatic_difference(rz, k.hydro_coef, k.hydro_c2, k.hydro_c3)
             sdrho += density_diffusion(ddt_coef * k.mass, ei, ej, inv_rhoj, rho_h, f, r2, inv_d2)
@@ -97,6 +104,16 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall):
 
 
 @njit(cache=True, inline="always")
+def _add_fixed_point(terms, lo, hi, inv_quantum, sums):
+    """sums[j] += terms[j] / quantum as int64 for the candidates of one row (the padded range:
+    the terms past hi are 0).  A loop of its own, so that the pair loop stays 16 float32 lanes
+    wide (int64 lanes would halve it)."""
+    span, _ = candidates(lo, hi)
+    for j in span:
+        sums[j] += np.int64(terms[j] * inv_quantum)
+
+
+@njit(cache=True, inline="always")
 def _add_row(acc, part):
     """The float64 running sums (ax, ay, az, drho, visc_dt) plus one row's float32 sums (max for visc_dt)."""
     return (acc[0] + np.float64(part[0]), acc[1] + np.float64(part[1]), acc[2] + np.float64(part[2]),
@@ -104,9 +121,11 @@ def _add_row(acc, part):
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out):
+def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out, b_rates, b_terms, inv_quantum):
     """Acceleration, density rate and time-step term of every fluid particle into the rows of
-    ``out`` (state.AX .. state.VISC_DT), float64.
+    ``out`` (state.AX .. state.VISC_DT), float64; and the boundary particles' DBC density rates
+    from their fluid neighbours, as per-thread fixed-point sums into ``b_rates`` (threads x
+    boundary particles + LANES, int64, zero on entry; ``collect_boundary_rates`` sums them).
 
     pos: the float64 fluid state (its x, y, z rows place the stencil exactly as the sort did);
     fluid, bound: float32 views (single.py); k: float32 pair constants; gravity [m/s^2] float64.
@@ -115,19 +134,23 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out)
     Outputs are a plain array: Numba 0.68 silently drops writes inside prange to arrays held in
     a tuple."""
     for i in prange(nf):
-        rows = work[numba.get_thread_id()]
+        t = numba.get_thread_id()
+        rows = work[t]
+        b_rate = b_rates[t]
+        b_term = b_terms[t]
         n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
         acc = (0.0, 0.0, 0.0, 0.0, 0.0)
         walls = 0.0
         for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
-            part = _sum_neighbours(i, fluid, bound, bstart[rows[r, 0]], bstart[rows[r, 1]], k, k.alpha_bound,
-                                   ZERO, False, True)
+            lo, hi = bstart[rows[r, 0]], bstart[rows[r, 1]]
+            part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, b_term)
+            _add_fixed_point(b_term, lo, hi, inv_quantum, b_rate)
             acc = _add_row(acc, part)
             walls += np.float64(part[5])
         ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
         for r in range(n):
             acc = _add_row(acc, _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, k.alpha,
-                                                ddt_coef, True, False))
+                                                ddt_coef, True, False, b_term))
         sax, say, saz, sdrho, vmax = acc
         out[AX, i] = sax
         out[AY, i] = say
@@ -136,48 +159,49 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out)
         out[VISC_DT, i] = vmax
 
 
+# the fixed-point range of the boundary density rates: |d rho/dt| up to this many times
+# rho0 c0 / h (a wall particle's rate is of order rho0 |v| / h, and |v| << c0 in a weakly
+# compressible flow) fits in 62 bits, and a rate of rho0 c0 / h is resolved to about 2e-16 of it
+FIXED_POINT_RANGE = 1.0e3
+
+
+def fixed_point_quantum(rho0: float, c0: float, h: float) -> float:
+    """The unit [kg/(m^3 s)] of the fixed-point boundary density rates (``collect_boundary_rates``)."""
+    return FIXED_POINT_RANGE * rho0 * c0 / h / 2.0**62
+
+
+def boundary_rate_sums(nb: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-thread fixed-point sums of the boundary density rates, zeroed, and per-thread float32
+    scratch for one row's terms (fluid_rates' b_rates and b_terms)."""
+    shape = (numba.config.NUMBA_NUM_THREADS, nb + LANES)
+    return np.zeros(shape, np.int64), np.zeros(shape, np.float32)
+
+
 @njit(cache=True, parallel=True)
-def _flag_fluid_near(nb, bound, bmode, fstart, g, flag):
-    for i in prange(nb):
-        c = cell_of(bound.x[i], bound.y[i], bound.z[i], g)
-        flag[i] = bmode[i] == 0 and c >= 0 and count_in_box(c, fstart, g) > 0
+def collect_boundary_rates(b_rates, nb, bmode, quantum, drho):
+    """DBC density rate [kg/(m^3 s)] of every boundary particle from the per-thread fixed-point
+    sums of ``fluid_rates``, which it zeroes for the next evaluation; 0 for mDBC particles (their
+    density comes from the ghost node).
 
-
-def active_boundary(nb, bound, bmode, fstart, g, flag) -> np.ndarray:
-    """Indices of the DBC boundary particles with fluid in the cells around them (the others rest)."""
-    _flag_fluid_near(nb, bound, bmode, fstart, g, flag)
-    return np.flatnonzero(flag[:nb])
-
-
-@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def boundary_rates(active, pos, bound, fluid, fstart, g, k, work, drho):
-    """DBC density rate [kg/(m^3 s)] of the boundary particles listed in ``active``: the continuity
-    sum, with DualSPHysics' rho_a / rho_b factor under ``continuity: dsph`` (JSphCpu.cpp
-    InteractionForcesBound; parity.continuity_factors).
-
-    pos: the float64 boundary state (stencil placement); bound, fluid: float32 views; k: float32
-    constants.  The caller zeroes drho first: resting and mDBC particles (density from their ghost
-    node) get 0.  Branch-free over candidates like ``_sum_neighbours``; row sums in float32.
+    The pair terms are those of DBC's boundary continuity equation (Crespo et al. 2007; with
+    DualSPHysics' rho_b / rho_a factor under ``continuity: dsph``, JSphCpu.cpp
+    InteractionForcesBound), each computed once, by the fluid particle of the pair.  Integer sums
+    do not depend on their order, so the rates are bitwise the same for any thread count although
+    a boundary particle collects from fluid particles that different threads visit.
+    Returns the number of sums beyond +-2^62 quanta (0 unless the flow has broken down).
     """
-    support2 = FOUR * k.h * k.h
-    inv_h = ONE / k.h
-    for a in prange(active.shape[0]):
-        i = active[a]
-        rows = work[numba.get_thread_id()]
-        n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
-        xi, yi, zi = bound.x[i], bound.y[i], bound.z[i]
-        vxi, vyi, vzi = bound.vx[i], bound.vy[i], bound.vz[i]
-        m_one = k.mass * k.cont_one                                  # rho_a / rho_b factor (parity.py)
-        m_ratio = k.mass * k.cont_ratio * (k.rho0 + bound.rho_excess[i])
-        sdrho = 0.0
-        for r in range(n):
-            row_sum = ZERO
-            span, hi = candidates(fstart[rows[r, 0]], fstart[rows[r, 1]])
-            for j in span:
-                f, vdotr = _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, fluid, j, hi, support2, inv_h, k)[5:]
-                row_sum += continuity_term(m_one + m_ratio * fluid.inv_rho[j], vdotr, f)
-            sdrho += np.float64(row_sum)
-        drho[i] = sdrho
+    threads = b_rates.shape[0]
+    limit = np.int64(2) ** 62
+    beyond = 0
+    for i in prange(nb):
+        total = np.int64(0)
+        for t in range(threads):
+            total += b_rates[t, i]
+            b_rates[t, i] = 0
+        drho[i] = np.float64(total) * quantum if bmode[i] == 0 else 0.0
+        if total > limit or total < -limit:
+            beyond += 1
+    return beyond
 
 
 @njit(cache=True, parallel=True)

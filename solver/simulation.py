@@ -14,7 +14,8 @@ from .boundary import MDBC
 from .defaults import ETA2_FACTOR, PROBE_MIN_SHEPARD
 from .derived import Derived, derive
 from .geometry import build_particles, geometry_attributes
-from .interaction import active_boundary, boundary_rates, count_pairs, fluid_rates, row_work
+from .interaction import (boundary_rate_sums, collect_boundary_rates, count_pairs, fixed_point_quantum, fluid_rates,
+                          row_work)
 from .kernel import alpha_d
 from .mdbc import DET_MIN, mdbc_density, mdbc_work
 from .mdbc2 import FREESLIP, NOSLIP, mdbc2_state, no_penetration_velocities
@@ -98,6 +99,7 @@ class Simulation:
         self._near = np.zeros(self.nb, np.bool_)
         self.rates = np.zeros((RATE_ROWS, self.nf))   # rows state.AX .. state.VISC_DT
         self.brates = np.zeros(self.nb)
+        self._brate_sums, self._brate_terms = boundary_rate_sums(self.nb)    # per-thread fixed-point DBC rates (fluid_rates)
         self.fpc = np.zeros((EOS_ROWS, self.nf))   # rows state.P, state.C, state.INV_RHO
         self.bpc = np.zeros((EOS_ROWS, self.nb))
         self.f32 = aligned_rows(self.nf)   # float32 copies for the pair loops
@@ -127,6 +129,7 @@ class Simulation:
                                             self.ddt_coef, self.hydro_coef, c["gravity"], c["rho0"],
                                             *parity_constants(c, d.c0, d.b))
         self.pair_constants32 = single_constants(self.pair_constants)
+        self._rate_quantum = fixed_point_quantum(c["rho0"], d.c0, d.h)    # of the DBC density rates [kg/(m^3 s)]
         self.centre = 0.5 * (np.array(self.grid.origin) + np.array(self.grid.upper))   # of the float32 positions
         self.grid_args = self.grid.args()
 
@@ -195,7 +198,8 @@ class Simulation:
                          self._mdbc_work, self._rows, self._near)
 
     def _rates(self, corrector: bool = False) -> None:
-        """Boundary state, then the fluid and boundary pair loops at the current state.
+        """Boundary state, then the pair loop (fluid rates and the boundary's DBC density rates) at
+        the current state.
 
         In the corrector the mDBC densities of the predictor are kept unless ``mdbc_corrector``.
         """
@@ -203,11 +207,10 @@ class Simulation:
         t0 = time.perf_counter()
         fluid, bound, g, k = single_view(self.f32), single_view(self.b32), self.grid_args, self.pair_constants32
         fluid_rates(self.nf, self.fs, fluid, bound, self.fcells.start, self.bcells.start, g, k, self.case["gravity"],
-                    self._rows, self.rates)
+                    self._rows, self.rates, self._brate_sums, self._brate_terms, np.float32(1.0 / self._rate_quantum))
         t0 = self._clock("fluid_loop", t0)
-        self.brates[:] = 0.0
-        near = active_boundary(self.nb, self._bound(), self.bi[MODE], self.fcells.start, g, self._near)
-        boundary_rates(near, self.bs, bound, fluid, self.fcells.start, g, k, self._rows, self.brates)
+        largest = collect_boundary_rates(self._brate_sums, self.nb, self.bi[MODE], self._rate_quantum, self.brates)
+        guards.check_boundary_rates(self, largest)
         self._clock("boundary_loop", t0)
 
     def _time_step(self) -> float:
@@ -317,7 +320,9 @@ class Simulation:
         return out[:, self.bi[BODY, : self.nb] >= 0].sum(axis=1)
 
     def pairs_per_interaction(self) -> int:
-        """Pairs within 2h that one evaluation of the rates visits (fluid-fluid, fluid-boundary, boundary-fluid)."""
+        """Pairs within 2h whose terms one evaluation of the rates computes: fluid-fluid, and each
+        fluid-boundary pair twice (its fluid half and its boundary half, both computed in the
+        fluid particle's loop)."""
         self._sort()
         fs, bs, g, h = self.fs, self.bs, self.grid_args, self.d.h
         ff = count_pairs(self.nf, fs[X], fs[Y], fs[Z], fs[X], fs[Y], fs[Z], self.fcells.start, g, h, self._rows)

@@ -70,9 +70,9 @@ def test_stencil_rows_are_trimmed_in_x_to_the_support():
     assert 2.0 * h < farthest <= 2.0 * h + x_cell
 
 
-def _perturbed(overrides):
+def _perturbed(overrides, threads=1):
     """The hydrostatic box with fluid positions, velocities and densities stirred (every term active)."""
-    sim = Simulation(load_case(CASE, overrides + ["threads=1"]))
+    sim = Simulation(load_case(CASE, overrides + [f"threads={threads}"]))
     rng = np.random.default_rng(7)
     dp = sim.case["dp"]
     n = sim.nf
@@ -213,6 +213,32 @@ def test_dbc_boundary_density_rate_matches_the_continuity_sum(continuity):
     ref = (m * ((b_vel[:, None, :] - f_vel[None, :, :]) * r).sum(-1) * F * ratio).sum(1)
     assert np.count_nonzero(ref) > 100          # the walls and floor under the water
     assert np.abs(sim.brates[:sim.nb] - ref).max() <= SINGLE_RTOL * np.abs(ref).max()
+
+
+def test_dbc_boundary_density_rate_is_the_same_for_any_thread_count():
+    """Each boundary particle collects its rate from fluid particles that different threads visit
+    (interaction.collect_boundary_rates): the fixed-point sums keep the result bitwise the same."""
+    one, two = _perturbed([], threads=1), _perturbed([], threads=2)
+    assert two.threads == 2
+    assert np.count_nonzero(one.brates) > 100
+    assert np.array_equal(one.brates, two.brates)
+    assert np.array_equal(one.rates, two.rates)
+
+
+def test_boundary_rates_beyond_the_fixed_point_range_stop_the_run():
+    from solver.guards import PhysicsError, check_boundary_rates
+    from solver.interaction import collect_boundary_rates
+    sums = np.zeros((2, 3), np.int64)           # two threads' sums for three boundary particles
+    sums[0] = [5, -7, 2**62]
+    sums[1] = [1, 1, 2**62]                     # the third adds past the range (wraps around in int64)
+    drho = np.full(3, np.nan)
+    beyond = collect_boundary_rates(sums, 3, np.array([0, 0, 0]), 0.5, drho)
+    assert drho[:2].tolist() == [3.0, -3.0] and beyond == 1
+    assert not sums.any()                      # zeroed for the next evaluation
+    sim = _perturbed([])
+    check_boundary_rates(sim, 0)
+    with pytest.raises(PhysicsError, match="fixed-point range"):
+        check_boundary_rates(sim, beyond)
 
 
 def test_mdbc_density_matches_the_corrected_ghost_interpolation():
