@@ -33,19 +33,19 @@ fixed:
 # Cost model used only to request resources (mem_mb, runtime) per run, e.g. on SLURM.
 # particles: fluid ~ (ref_dp/dp)^3, boundary ~ (ref_dp/dp)^2 (kappa/ref_kappa);
 # dt ~ ref_dt (dp/ref_dp)(kappa/ref_kappa); work ~ particles * steps * (kappa/ref_kappa)^3.
-# Calibrated 2026-12-15 (commit 11754a8, 2 threads on a 2-core machine, see README Performance):
-# capasso2021 at n_p = 4 (dp 2.5 mm), kappa 1.2, mDBC: 2,716,800 particles, 5.29 s per step over
-# 50 steps from t = 0 and 1.35 GB peak RSS; at dp 1 cm the mean step over 0-1 s costs 1.38 x the
+# Calibrated 2026-12-15 (commit b2f2fed, 2 threads on a 2-core machine, see README Performance):
+# capasso2021 at n_p = 4 (dp 2.5 mm), kappa 1.2, mDBC: 2,716,800 particles, 3.00 s per step over
+# 50 steps from t = 0 and 1.47 GB peak RSS; at dp 1 cm the mean step over 0-1 s costs 1.38 x the
 # first 50 and the mean dt is 0.81 x the first one (both measured at b7e8b96), so n_p = 4
-# averages ~7.3 s per step and ~177,000 steps for 6 s.  Rate per thread = particles * 1.2^3 /
-# 7.3 s / (2 threads * parallel_efficiency).
+# averages ~4.1 s per step and ~177,000 steps for 6 s.  Rate per thread = particles * 1.2^3 /
+# 4.14 s / (2 threads * parallel_efficiency).
 estimates:
   ref_dp: 0.005                  # [m]
   ref_kappa: 1.0
   ref_particles: 448320          # measured at ref_dp: 150,000 fluid + 298,320 boundary
   ref_boundary_particles: 298320
   ref_dt: 5.65e-5                # [s] mean CFL step at ref_dp, ref_kappa (0.81 x the first, 7.0e-5)
-  particle_steps_per_s_per_thread: 4.0e+5    # n_p = 4 above, mean over a moving flow, per thread
+  particle_steps_per_s_per_thread: 7.1e+5    # n_p = 4 above, mean over a moving flow, per thread
   parallel_efficiency: 0.8
   runtime_safety: 2.0
   startup_min: 2                 # [min] numba compilation, set-up
@@ -122,10 +122,10 @@ presets:
       ref_particles: 3.1e+4      # measured: 6,804 fluid + 24,354 boundary at dp 0.047 m (lattice solids)
       ref_boundary_particles: 2.43e+4
       ref_dt: 3.6e-4             # [s] mean CFL step of the 6 s run at dp 0.047 m (16,646 steps)
-      particle_steps_per_s_per_thread: 8.5e+5   # 0-1.5 s window: 1.359e6 particle-steps/s on 2 threads (c81adf4) / (2 x 0.8)
-      cost_factors:              # 6 s at dp 0.047 m, 2 threads, idle (bedd01c): DBC 372.7 s, mDBC 577.2 s,
-        - {match: {bc: mdbc}, factor: 1.55}             # mDBC2 with no-penetration 823.9 s
-        - {match: {mdbc_slip: noslip}, factor: 1.43}    # (2.21 x DBC = 1.55 x 1.43)
+      particle_steps_per_s_per_thread: 1.4e+6   # 0-1.5 s window: 2.26e6 particle-steps/s on 2 threads (b2f2fed) / (2 x 0.8)
+      cost_factors:              # 6 s at dp 0.047 m, 2 threads, idle: DBC 239.9 s, mDBC 600.0 s (b2f2fed);
+        - {match: {bc: mdbc}, factor: 2.5}              # mDBC2 with no-penetration 1.43 x mDBC (bedd01c:
+        - {match: {mdbc_slip: noslip}, factor: 1.43}    # 823.9 s against 577.2 s; the ghost-node work is unchanged)
 
 # --- where things go (relative to the working directory; {preset} and {case} are filled in)
 results_dir: results/{preset}
