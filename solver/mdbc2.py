@@ -145,20 +145,19 @@ def _switch_off_dry(nb, bs, bmode, wet, rho0):
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip,
-                   work, rows_work):
+def _ghost_states2(wet, bs, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip,
+                   work, stencils):
     rho0 = np.float64(k.rho0)
     h = np.float64(k.h)
     for w in prange(wet.shape[0]):
         i = wet[w]
         ox, oy, oz = bs[GX, i], bs[GY, i], bs[GZ, i]
         gx, gy, gz = bs[X, i] + ox, bs[Y, i] + oy, bs[Z, i] + oz
-        rows = rows_work[numba.get_thread_id()]
-        n = neighbour_rows(gx, gy, gz, g, rows)
+        rows = stencils.rows[i]
         sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
         sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         vx = vy = vz = 0.0
-        for r in range(n):
+        for r in range(stencils.counts[i]):
             lo, hi = fstart[rows[r, 0]], fstart[rows[r, 1]]
             sums = add_sums(sums, ghost_sums(sx, sy, sz, fluid, lo, hi, k))
             px, py, pz = _ghost_velocity_sums(sx, sy, sz, fluid, lo, hi, k)
@@ -183,8 +182,8 @@ def _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravit
         _set_tangential(bs, i, vx, vy, vz)
 
 
-def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc,
-                slip, work, rows_work, flag):
+def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc,
+                slip, work, stencils, flag):
     """mDBC2: density (pressure cloning), on flag and viscous velocity of every mDBC particle, into
     the rows RHO, ON and TVX.. of the boundary state ``bs`` (module docstring).
 
@@ -195,11 +194,11 @@ def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, g, k, centre, det_min, dp, 
     for ``mdbc_density``.
     """
     rho0 = np.float64(k.rho0)
-    flag_wet_ghosts(nb, bound, bs[GX], bs[GY], bs[GZ], bmode, fstart, g, rho0, flag)
+    flag_wet_ghosts(nb, bound, bmode, fstart, stencils, rho0, flag)
     _switch_off_dry(nb, bs, bmode, flag, rho0)
     wet = np.flatnonzero(flag[:nb])
-    _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip, work,
-                   rows_work)
+    _ghost_states2(wet, bs, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip, work,
+                   stencils)
 
 
 @njit(cache=True, parallel=True)

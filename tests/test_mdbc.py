@@ -10,10 +10,42 @@ from solver.derived import derive
 from solver.geometry import build_particles, obstacle_shell
 from solver.lattice import model_obstacle, model_tank
 from solver.shapes import inside, rotation_z, to_frame
+from solver import integrator
+from solver.cells import MAX_ROWS, neighbour_rows
 from solver.mdbc import solve4
+from solver.state import GATE, GX, GZ, MODE, X, Z
 from solver.simulation import Simulation
 
 HYDRO = "config/cases/hydrostatic.yaml"
+
+
+def _stale_stencils(sim):
+    """mDBC particles whose stored ghost stencil differs from the rows of their ghost node now."""
+    rows = np.zeros((MAX_ROWS, 2), np.int64)
+    stale = 0
+    for i in np.flatnonzero(sim.bi[MODE, :sim.nb] == 1):
+        ghost = sim.bs[X:Z + 1, i] + sim.bs[GX:GZ + 1, i]
+        n = neighbour_rows(*ghost, sim.grid_args, rows)
+        stored = sim._stencils.rows[i, :sim._stencils.counts[i]]
+        stale += n != sim._stencils.counts[i] or not np.array_equal(stored, rows[:n])
+    return stale
+
+
+def test_ghost_stencils_follow_the_rising_gate():
+    # the paper's case, coarse, all mDBC: the gate's ghost nodes move with it and the boundary is re-sorted
+    sim = Simulation(load_case("config/cases/capasso2021.yaml", [
+        "dp=0.025", "t_end=0.12", "gate.lift=0.02", "threads=1", "bc=mdbc",
+        "gate.thicken=true", "walls.0.thicken=true", "walls.1.thicken=true"]))
+    assert np.any((sim.bi[MODE] == 1) & (sim.bi[GATE] == 1))
+    checked = 0
+    while integrator.gate_rise(sim.case["gate"], sim.t) < 0.02:
+        sim.step()
+        if sim.steps % 10 == 0:
+            assert integrator.gate_rise(sim.case["gate"], sim.t) > 0.0
+            sim._sort()               # as before every evaluation of the rates and every sample
+            assert _stale_stencils(sim) == 0
+            checked += 1
+    assert checked >= 3
 
 
 def test_solve4_matches_numpy():
