@@ -51,7 +51,7 @@ def _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k):
 
 
 @njit(cache=True, inline="always")
-def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, b_term):
+def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, dbc_rates, b_term):
     """The sums (ax, ay, az, drho, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
     within 2h; count is the number of neighbours.
 
@@ -66,8 +66,9 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, b_term
     time-step term see b's viscous velocity b.tv*, the continuity term b's velocity (DualSPHysics
     v5.4 mDBC2, JSphCpu.cpp InteractionForcesFluid: tangenvel and motionvel; without mDBC2 both
     are the wall's velocity).  The parity options (parity.py) enter as 0/1 factors of k.
-    With ``wall``, each neighbour b also gets its DBC density rate from particle a, the pair's
-    other half, written into ``b_term[j]`` (float32 scratch; ``_add_fixed_point`` adds it up).
+    With ``dbc_rates`` (a compile-time constant; only with ``wall``), each neighbour b also gets its
+    DBC density rate from particle a, the pair's other half, written into ``b_term[j]`` (float32
+    scratch; ``_add_fixed_point`` adds it up).
     """
     support2 = FOUR * k.h * k.h
     inv_h = ONE / k.h
@@ -83,7 +84,7 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, b_term
         inv_rhoj = b.inv_rho[j]
         inv_d2 = inverse_distance2(r2, k.eta2)
         sdrho += continuity_term(k.mass * (k.cont_one + ratio_i * inv_rhoj), vdotr, f)
-        if wall:           # DBC: d rho_b/dt += m_a v_ba . grad_b W_ba [rho_b / rho_a] (= v_ab . r_ab F)
+        if dbc_rates:      # DBC: d rho_b/dt += m_a v_ba . grad_b W_ba [rho_b / rho_a] (= v_ab . r_ab F)
             term = continuity_term(k.mass * (k.cont_one + k.cont_ratio * (k.rho0 + ej) * inv_rhoi), vdotr, f)
             b_term[j] = term
         if diffusion:      # rho_a - rho_b = excess_a - excess_b
@@ -121,11 +122,14 @@ def _add_row(acc, part):
 
 
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out, b_rates, b_terms, inv_quantum):
+def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out, b_rates, b_terms, inv_quantum,
+                dbc_rates):
     """Acceleration, density rate and time-step term of every fluid particle into the rows of
     ``out`` (state.AX .. state.VISC_DT), float64; and the boundary particles' DBC density rates
     from their fluid neighbours, as per-thread fixed-point sums into ``b_rates`` (threads x
-    boundary particles + LANES, int64, zero on entry; ``collect_boundary_rates`` sums them).
+    boundary particles + LANES, int64, zero on entry; ``collect_boundary_rates`` sums them) when
+    ``dbc_rates``: False where no boundary particle is DBC (all mDBC), which saves those terms
+    (measured: a 1.09 x faster fluid loop under mDBC, docs/performance.md item 13).
 
     pos: the float64 fluid state (its x, y, z rows place the stencil exactly as the sort did);
     fluid, bound: float32 views (single.py); k: float32 pair constants; gravity [m/s^2] float64.
@@ -143,14 +147,17 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out,
         walls = 0.0
         for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
             lo, hi = bstart[rows[r, 0]], bstart[rows[r, 1]]
-            part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, b_term)
-            _add_fixed_point(b_term, lo, hi, inv_quantum, b_rate)
+            if dbc_rates:       # (two calls with constant flags: two compiled loops, no test per pair)
+                part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, True, b_term)
+                _add_fixed_point(b_term, lo, hi, inv_quantum, b_rate)
+            else:
+                part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, False, b_term)
             acc = _add_row(acc, part)
             walls += np.float64(part[5])
         ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
         for r in range(n):
             acc = _add_row(acc, _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, k.alpha,
-                                                ddt_coef, True, False, b_term))
+                                                ddt_coef, True, False, False, b_term))
         sax, say, saz, sdrho, vmax = acc
         out[AX, i] = sax
         out[AY, i] = say

@@ -83,6 +83,7 @@ class Simulation:
         self.bi = np.zeros((3, self.nb), np.int64)
         self.bi[BODY], self.bi[GATE], self.bi[MODE] = parts.bound_body, parts.bound_gate, parts.bound_mode
         self.has_mdbc = bool(np.any(parts.bound_mode == MDBC))
+        self.has_dbc = not bool(np.all(parts.bound_mode == MDBC))   # else no DBC density rates to compute
         self.mdbc2 = self.has_mdbc and self.case["mdbc_slip"] != "vel0"     # solver/mdbc2.py
         self.no_penetration = self.mdbc2 and self.case["mdbc_no_penetration"]
         self.bound_moves = bool(np.any(parts.bound_gate == 1))   # else the boundary is sorted once
@@ -100,7 +101,8 @@ class Simulation:
         self._stencils = ghost_stencils(self.nb if self.has_mdbc else 0)     # of the mDBC ghost nodes
         self.rates = np.zeros((RATE_ROWS, self.nf))   # rows state.AX .. state.VISC_DT
         self.brates = np.zeros(self.nb)
-        self._brate_sums, self._brate_terms = boundary_rate_sums(self.nb)    # per-thread fixed-point DBC rates (fluid_rates)
+        # per-thread fixed-point DBC rates (fluid_rates; none to hold when every boundary particle is mDBC)
+        self._brate_sums, self._brate_terms = boundary_rate_sums(self.nb if self.has_dbc else 0)
         self.fpc = np.zeros((EOS_ROWS, self.nf))   # rows state.P, state.C, state.INV_RHO
         self.bpc = np.zeros((EOS_ROWS, self.nb))
         self.f32 = aligned_rows(self.nf)   # float32 copies for the pair loops
@@ -211,10 +213,12 @@ class Simulation:
         t0 = time.perf_counter()
         fluid, bound, g, k = single_view(self.f32), single_view(self.b32), self.grid_args, self.pair_constants32
         fluid_rates(self.nf, self.fs, fluid, bound, self.fcells.start, self.bcells.start, g, k, self.case["gravity"],
-                    self._rows, self.rates, self._brate_sums, self._brate_terms, np.float32(1.0 / self._rate_quantum))
+                    self._rows, self.rates, self._brate_sums, self._brate_terms, np.float32(1.0 / self._rate_quantum),
+                    self.has_dbc)
         t0 = self._clock("fluid_loop", t0)
-        largest = collect_boundary_rates(self._brate_sums, self.nb, self.bi[MODE], self._rate_quantum, self.brates)
-        guards.check_boundary_rates(self, largest)
+        if self.has_dbc:     # (all mDBC: the rates stay 0)
+            largest = collect_boundary_rates(self._brate_sums, self.nb, self.bi[MODE], self._rate_quantum, self.brates)
+            guards.check_boundary_rates(self, largest)
         self._clock("boundary_loop", t0)
 
     def _time_step(self) -> float:
