@@ -150,11 +150,24 @@ def mdbc_density(nb, bound, gox, goy, goz, bmode, fluid, fstart, k, centre, det_
     gox, goy, goz: ghost node minus particle position [m]; stencils: the ghost nodes' rows
     (GhostStencils, from find_ghost_stencils at the present boundary order).  work: scratch of
     shape (threads, 3, 4, 4) and flag a bool scratch of nb, so that nothing is allocated but the
-    list of wet ghost nodes, over which the threads share the work evenly.
+    list of wet ghost nodes, which ``share_evenly`` deals out to the threads.
     """
     flag_wet_ghosts(nb, bound, bmode, fstart, stencils, np.float64(k.rho0), flag)
-    wet = np.flatnonzero(flag[:nb])
+    wet = share_evenly(np.flatnonzero(flag[:nb]))
     _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, k, centre, det_min, work, stencils)
+
+
+def share_evenly(items: np.ndarray) -> np.ndarray:
+    """``items`` reordered so that the equal contiguous chunks of a static ``prange`` give thread t
+    the items t, t + T, t + 2T, ... (T threads).
+
+    The wet ghost nodes come in cell order, and neighbouring ones cost alike: on SPHERIC2 at
+    t = 0.7 s the first half held 59 % of the candidates, so one thread had most of the work.
+    Interleaved, the threads get even shares (measured: the mDBC densities 1.09 x faster,
+    docs/performance.md item 13); each ghost node is computed alone, so nothing else changes.
+    """
+    threads = numba.get_num_threads()
+    return np.concatenate([items[t::threads] for t in range(threads)]) if threads > 1 else items
 
 
 @njit(cache=True, inline="always")

@@ -27,7 +27,7 @@ from numba import njit, prange
 
 from .cells import neighbour_rows, row_range
 from .kernel import wendland_w_unchecked
-from .mdbc import add_sums, flag_wet_ghosts, ghost_sums, solve4
+from .mdbc import add_sums, flag_wet_ghosts, ghost_sums, share_evenly, solve4
 from .simd import FOUR, ONE, TWO, ZERO
 from .single import candidates
 from .state import GX, GY, GZ, ON, RHO, TVX, TVY, TVZ, VX, VY, VZ, X, Y, Z
@@ -196,7 +196,7 @@ def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, k, centre, det_min, dp, c0,
     rho0 = np.float64(k.rho0)
     flag_wet_ghosts(nb, bound, bmode, fstart, stencils, rho0, flag)
     _switch_off_dry(nb, bs, bmode, flag, rho0)
-    wet = np.flatnonzero(flag[:nb])
+    wet = share_evenly(np.flatnonzero(flag[:nb]))
     _ghost_states2(wet, bs, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip, work,
                    stencils)
 

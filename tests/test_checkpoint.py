@@ -95,10 +95,11 @@ def _case(*extra):
     return load_case(CASE, SETS + ["threads=1"] + list(extra))
 
 
-def test_thread_count_does_not_change_the_numbers():
+@pytest.mark.parametrize("bc", [[], ["bc=mdbc"]])     # mDBC: the ghost nodes dealt out to the threads
+def test_thread_count_does_not_change_the_numbers(bc):
     runs = []
     for threads in (1, 2):
-        sim = Simulation(load_case(CASE, SETS + ["t_end=0.01", f"threads={threads}"]))
+        sim = Simulation(load_case(CASE, SETS + ["t_end=0.01", f"threads={threads}"] + bc))
         runs.append(sim.run())
     assert_same_measurements(*runs)
 
