@@ -28,7 +28,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .cells import MAX_ROWS, neighbour_rows
+from .cells import MAX_ROWS, cell_of, count_in_box, neighbour_rows
 from .kernel import wendland_grad_factor_unchecked, wendland_w_unchecked
 from .simd import FOUR, ONE, TWO, ZERO
 from .single import candidates
@@ -74,9 +74,10 @@ def solve4(a, b, out):
 class GhostStencils(NamedTuple):
     """The stencil rows (cells.neighbour_rows) of every mDBC particle's ghost node, in boundary order.
 
-    A fixed wall's ghost nodes do not move, so their rows are found once, and again only when the
-    boundary is re-sorted (the gate rises); every step then only reads them (measured: the mDBC
-    densities 1.17 x faster, docs/performance.md item 13).
+    A fixed wall's ghost nodes do not move, so once the boundary rests their rows are found once
+    and every step then only reads them (measured: the mDBC densities 1.17 x faster,
+    docs/performance.md item 13).  While the gate rises the boundary is re-sorted at every
+    evaluation, and the rows are found per wet ghost node instead, as they are needed.
     """
 
     rows: np.ndarray     # (nb, MAX_ROWS, 2) int32: first and one-past-last cell of each row
@@ -104,26 +105,34 @@ def find_ghost_stencils(nb, bound, gox, goy, goz, bmode, g, stencils, rows_work)
 
 
 @njit(cache=True, parallel=True)
-def flag_wet_ghosts(nb, bound, bmode, fstart, stencils, rho0, flag):
-    """Flag the mDBC particles whose ghost node has fluid candidates in its stencil; the others
-    (dry walls) get rho0."""
+def flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, rho0, flag):
+    """Flag the mDBC particles whose ghost node has fluid near it; the others (dry walls) get rho0."""
     brho = bound.rho     # (writes inside prange through a tuple's attribute are lost in Numba 0.68;
     #                     through an array taken from it before the loop they are kept)
     for i in prange(nb):
         flag[i] = False
         if bmode[i] != 1:
             continue
-        candidates_near = 0
-        for r in range(stencils.counts[i]):
-            candidates_near += fstart[stencils.rows[i, r, 1]] - fstart[stencils.rows[i, r, 0]]
-        if candidates_near > 0:
+        c = cell_of(bound.x[i] + gox[i], bound.y[i] + goy[i], bound.z[i] + goz[i], g)
+        if c >= 0 and count_in_box(c, fstart, g) > 0:
             flag[i] = True
         else:
             brho[i] = rho0
 
 
+@njit(cache=True, inline="always")
+def stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k):
+    """The 17 sums of ``ghost_sums`` over the first n stencil rows ``rows`` (float32 per row,
+    float64 across rows)."""
+    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    for r in range(n):
+        sums = add_sums(sums, ghost_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k))
+    return sums
+
+
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, k, centre, det_min, work, stencils):
+def _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, centre, det_min, work, rows_work, stencils,
+                     stored):
     brho = bound.rho
     rho0 = np.float64(k.rho0)
     for w in prange(wet.shape[0]):
@@ -131,30 +140,33 @@ def _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, k, centre, det_mi
         gx = bound.x[i] + gox[i]
         gy = bound.y[i] + goy[i]
         gz = bound.z[i] + goz[i]
-        rows = stencils.rows[i]
         # the ghost node in the frame of the float32 copies (single.py)
         sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
-        sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        for r in range(stencils.counts[i]):
-            sums = add_sums(sums, ghost_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k))
+        if stored:
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, stencils.rows[i], stencils.counts[i], k)
+        else:
+            rows = rows_work[numba.get_thread_id()]
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, neighbour_rows(gx, gy, gz, g, rows), k)
         excess = _extrapolate(sums, work[numba.get_thread_id()], gox[i], goy[i], goz[i], 1.0 / k.h, det_min)
         brho[i] = rho0 + max(excess, 0.0)
 
 
-def mdbc_density(nb, bound, gox, goy, goz, bmode, fluid, fstart, k, centre, det_min, work, stencils, flag):
+def mdbc_density(nb, bound, gox, goy, goz, bmode, fluid, fstart, g, k, centre, det_min, work, rows_work, stencils,
+                 stored, flag):
     """Overwrite the density bound.rho of every mDBC boundary particle (bmode == 1) from its ghost node.
 
     bound: the float64 boundary view; fluid: the fluid's float32 copy and k the float32 pair
     constants (single.py; the sums are single precision per stencil row, double across rows, and
     the 4x4 solve double); centre: the origin of the copies' positions [m].
     gox, goy, goz: ghost node minus particle position [m]; stencils: the ghost nodes' rows
-    (GhostStencils, from find_ghost_stencils at the present boundary order).  work: scratch of
+    (GhostStencils), used where ``stored`` (found by find_ghost_stencils at the present boundary
+    order and positions), else found here with the stencil scratch rows_work.  work: scratch of
     shape (threads, 3, 4, 4) and flag a bool scratch of nb, so that nothing is allocated but the
     list of wet ghost nodes, which ``share_evenly`` deals out to the threads.
     """
-    flag_wet_ghosts(nb, bound, bmode, fstart, stencils, np.float64(k.rho0), flag)
+    flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, np.float64(k.rho0), flag)
     wet = share_evenly(np.flatnonzero(flag[:nb]))
-    _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, k, centre, det_min, work, stencils)
+    _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, centre, det_min, work, rows_work, stencils, stored)
 
 
 def share_evenly(items: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from numba import njit, prange
 
 from .cells import neighbour_rows, row_range
 from .kernel import wendland_w_unchecked
-from .mdbc import add_sums, flag_wet_ghosts, ghost_sums, share_evenly, solve4
+from .mdbc import flag_wet_ghosts, share_evenly, solve4, stencil_ghost_sums
 from .simd import FOUR, ONE, TWO, ZERO
 from .single import candidates
 from .state import GX, GY, GZ, ON, RHO, TVX, TVY, TVZ, VX, VY, VZ, X, Y, Z
@@ -144,26 +144,37 @@ def _switch_off_dry(nb, bs, bmode, wet, rho0):
             _switch_off(bs, i, rho0)
 
 
+@njit(cache=True, inline="always")
+def _stencil_velocity_sums(sx, sy, sz, fluid, fstart, rows, n, k):
+    """``_ghost_velocity_sums`` over the first n stencil rows ``rows`` (float64 across rows)."""
+    vx = vy = vz = 0.0
+    for r in range(n):
+        px, py, pz = _ghost_velocity_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k)
+        vx += np.float64(px)
+        vy += np.float64(py)
+        vz += np.float64(pz)
+    return vx, vy, vz
+
+
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
-def _ghost_states2(wet, bs, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip,
-                   work, stencils):
+def _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip,
+                   work, rows_work, stencils, stored):
     rho0 = np.float64(k.rho0)
     h = np.float64(k.h)
     for w in prange(wet.shape[0]):
         i = wet[w]
         ox, oy, oz = bs[GX, i], bs[GY, i], bs[GZ, i]
         gx, gy, gz = bs[X, i] + ox, bs[Y, i] + oy, bs[Z, i] + oz
-        rows = stencils.rows[i]
         sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
-        sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        vx = vy = vz = 0.0
-        for r in range(stencils.counts[i]):
-            lo, hi = fstart[rows[r, 0]], fstart[rows[r, 1]]
-            sums = add_sums(sums, ghost_sums(sx, sy, sz, fluid, lo, hi, k))
-            px, py, pz = _ghost_velocity_sums(sx, sy, sz, fluid, lo, hi, k)
-            vx += np.float64(px)
-            vy += np.float64(py)
-            vz += np.float64(pz)
+        if stored:
+            rows, n = stencils.rows[i], stencils.counts[i]
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k)
+            vx, vy, vz = _stencil_velocity_sums(sx, sy, sz, fluid, fstart, rows, n, k)
+        else:
+            rows = rows_work[numba.get_thread_id()]
+            n = neighbour_rows(gx, gy, gz, g, rows)
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k)
+            vx, vy, vz = _stencil_velocity_sums(sx, sy, sz, fluid, fstart, rows, n, k)
         w0 = sums[0]
         if w0 <= 0.0:      # no fluid within 2h of the ghost node (DualSPHysics: "unsubmerged")
             _switch_off(bs, i, rho0)
@@ -182,8 +193,8 @@ def _ghost_states2(wet, bs, fluid, fstart, k, centre, det_min, dp, c0, gravity, 
         _set_tangential(bs, i, vx, vy, vz)
 
 
-def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc,
-                slip, work, stencils, flag):
+def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc,
+                slip, work, rows_work, stencils, stored, flag):
     """mDBC2: density (pressure cloning), on flag and viscous velocity of every mDBC particle, into
     the rows RHO, ON and TVX.. of the boundary state ``bs`` (module docstring).
 
@@ -194,11 +205,11 @@ def mdbc2_state(nb, bound, bs, bmode, fluid, fstart, k, centre, det_min, dp, c0,
     for ``mdbc_density``.
     """
     rho0 = np.float64(k.rho0)
-    flag_wet_ghosts(nb, bound, bmode, fstart, stencils, rho0, flag)
+    flag_wet_ghosts(nb, bound, bs[GX], bs[GY], bs[GZ], bmode, fstart, g, rho0, flag)
     _switch_off_dry(nb, bs, bmode, flag, rho0)
     wet = share_evenly(np.flatnonzero(flag[:nb]))
-    _ghost_states2(wet, bs, fluid, fstart, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip, work,
-                   stencils)
+    _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip, work,
+                   rows_work, stencils, stored)
 
 
 @njit(cache=True, parallel=True)

@@ -99,6 +99,7 @@ class Simulation:
         self._biscratch = np.zeros_like(self.bi)
         self._near = np.zeros(self.nb, np.bool_)
         self._stencils = ghost_stencils(self.nb if self.has_mdbc else 0)     # of the mDBC ghost nodes
+        self._stencils_stored = False
         self.rates = np.zeros((RATE_ROWS, self.nf))   # rows state.AX .. state.VISC_DT
         self.brates = np.zeros(self.nb)
         # per-thread fixed-point DBC rates (fluid_rates; none to hold when every boundary particle is mDBC)
@@ -165,7 +166,9 @@ class Simulation:
             self.bs, self._bscratch = _swap_sorted(self.bs, self._bscratch, self.nb)
             self.bi, self._biscratch = _swap_sorted(self.bi, self._biscratch, self.nb)
             self._bound_sorted, self._sorted_rise = True, rise
-            if self.has_mdbc:      # the ghost nodes' stencils follow the boundary's order and positions
+            # the ghost nodes' stencils, stored once the boundary rests (mdbc.GhostStencils)
+            self._stencils_stored = self.has_mdbc and rise >= (c["gate"]["lift"] if self.bound_moves else 0.0)
+            if self._stencils_stored:
                 find_ghost_stencils(self.nb, self._bound(), self.bs[GX], self.bs[GY], self.bs[GZ], self.bi[MODE],
                                     self.grid_args, self._stencils, self._rows)
         self._clock("sort", t0)
@@ -193,15 +196,16 @@ class Simulation:
     def _mdbc_state(self) -> None:
         """mDBC (or mDBC2) boundary densities, and for mDBC2 the on flags and viscous velocities."""
         bs, c = self.bs, self.case
-        args = (single_view(self.f32), self.fcells.start, self.pair_constants32, self.centre, DET_MIN)
+        args = (single_view(self.f32), self.fcells.start, self.grid_args, self.pair_constants32, self.centre, DET_MIN)
+        stencils = (self._rows, self._stencils, self._stencils_stored)
         if self.mdbc2:       # (the gate's acceleration at t^n: with mdbc_corrector also in the corrector)
             slip = NOSLIP if c["mdbc_slip"] == "noslip" else FREESLIP
             mdbc2_state(self.nb, self._bound(), bs, self.bi[MODE], *args, c["dp"], self.d.c0, c["gravity"],
                         self.bi[GATE], integrator.gate_acceleration(c["gate"], self.t), slip, self._mdbc_work,
-                        self._stencils, self._near)
+                        *stencils, self._near)
         else:
             mdbc_density(self.nb, self._bound(), bs[GX], bs[GY], bs[GZ], self.bi[MODE], *args,
-                         self._mdbc_work, self._stencils, self._near)
+                         self._mdbc_work, *stencils, self._near)
 
     def _rates(self, corrector: bool = False) -> None:
         """Boundary state, then the pair loop (fluid rates and the boundary's DBC density rates) at

@@ -10,7 +10,6 @@ from solver.derived import derive
 from solver.geometry import build_particles, obstacle_shell
 from solver.lattice import model_obstacle, model_tank
 from solver.shapes import inside, rotation_z, to_frame
-from solver import integrator
 from solver.cells import MAX_ROWS, neighbour_rows
 from solver.mdbc import solve4
 from solver.state import GATE, GX, GZ, MODE, X, Z
@@ -19,33 +18,39 @@ from solver.simulation import Simulation
 HYDRO = "config/cases/hydrostatic.yaml"
 
 
-def _stale_stencils(sim):
-    """mDBC particles whose stored ghost stencil differs from the rows of their ghost node now."""
+# the paper's case, coarse, all mDBC, with a gate that rests after 0.02 m of rise (t = 0.064 s)
+GATE_SETS = ["dp=0.025", "t_end=0.1", "gate.lift=0.02", "threads=1", "bc=mdbc",
+             "gate.thicken=true", "walls.0.thicken=true", "walls.1.thicken=true"]
+
+
+def _gate_run(stored: bool):
+    """Run GATE_SETS; with stored=False the ghost stencils are found anew at every pass."""
+    sim = Simulation(load_case("config/cases/capasso2021.yaml", GATE_SETS))
+    sort, used = sim._sort, []
+
+    def sort_then_choose():
+        sort()
+        sim._stencils_stored &= stored
+        used.append(sim._stencils_stored)
+
+    sim._sort = sort_then_choose
+    sim.run()
+    return sim, used
+
+
+def test_stored_ghost_stencils_change_nothing():
+    stored, used = _gate_run(stored=True)
+    fresh, _ = _gate_run(stored=False)
+    assert np.any((stored.bi[MODE] == 1) & (stored.bi[GATE] == 1))
+    assert not used[0] and used[-1]          # found per pass while the gate rises, stored at rest
     rows = np.zeros((MAX_ROWS, 2), np.int64)
-    stale = 0
-    for i in np.flatnonzero(sim.bi[MODE, :sim.nb] == 1):
-        ghost = sim.bs[X:Z + 1, i] + sim.bs[GX:GZ + 1, i]
-        n = neighbour_rows(*ghost, sim.grid_args, rows)
-        stored = sim._stencils.rows[i, :sim._stencils.counts[i]]
-        stale += n != sim._stencils.counts[i] or not np.array_equal(stored, rows[:n])
-    return stale
-
-
-def test_ghost_stencils_follow_the_rising_gate():
-    # the paper's case, coarse, all mDBC: the gate's ghost nodes move with it and the boundary is re-sorted
-    sim = Simulation(load_case("config/cases/capasso2021.yaml", [
-        "dp=0.025", "t_end=0.12", "gate.lift=0.02", "threads=1", "bc=mdbc",
-        "gate.thicken=true", "walls.0.thicken=true", "walls.1.thicken=true"]))
-    assert np.any((sim.bi[MODE] == 1) & (sim.bi[GATE] == 1))
-    checked = 0
-    while integrator.gate_rise(sim.case["gate"], sim.t) < 0.02:
-        sim.step()
-        if sim.steps % 10 == 0:
-            assert integrator.gate_rise(sim.case["gate"], sim.t) > 0.0
-            sim._sort()               # as before every evaluation of the rates and every sample
-            assert _stale_stencils(sim) == 0
-            checked += 1
-    assert checked >= 3
+    for i in np.flatnonzero(stored.bi[MODE, :stored.nb] == 1):
+        n = neighbour_rows(*(stored.bs[X:Z + 1, i] + stored.bs[GX:GZ + 1, i]), stored.grid_args, rows)
+        assert n == stored._stencils.counts[i]
+        np.testing.assert_array_equal(stored._stencils.rows[i, :n], rows[:n])
+    assert stored.steps == fresh.steps
+    np.testing.assert_array_equal(stored.fs[:, :stored.nf], fresh.fs[:, :fresh.nf])
+    np.testing.assert_array_equal(stored.bs, fresh.bs)
 
 
 def test_solve4_matches_numpy():
