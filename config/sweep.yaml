@@ -38,14 +38,15 @@ fixed:
 # 50 steps from t = 0 and 1.47 GB peak RSS; at dp 1 cm the mean step over 0-1 s costs 1.38 x the
 # first 50 and the mean dt is 0.81 x the first one (both measured at b7e8b96), so n_p = 4
 # averages ~4.1 s per step and ~177,000 steps for 6 s.  Rate per thread = particles * 1.2^3 /
-# 4.14 s / (2 threads * parallel_efficiency).
+# 4.14 s / (2 threads * parallel_efficiency) = 7.1e5, times 1.07 for the mDBC changes of 59bb06f
+# (the same 50 steps alternating with 9462d8f: 108.7 s against 116.4 s, 2026-12-15).
 estimates:
   ref_dp: 0.005                  # [m]
   ref_kappa: 1.0
   ref_particles: 448320          # measured at ref_dp: 150,000 fluid + 298,320 boundary
   ref_boundary_particles: 298320
   ref_dt: 5.65e-5                # [s] mean CFL step at ref_dp, ref_kappa (0.81 x the first, 7.0e-5)
-  particle_steps_per_s_per_thread: 7.1e+5    # n_p = 4 above, mean over a moving flow, per thread
+  particle_steps_per_s_per_thread: 7.6e+5    # n_p = 4 above, mean over a moving flow, per thread
   parallel_efficiency: 0.8
   runtime_safety: 2.0
   startup_min: 2                 # [min] numba compilation, set-up
@@ -123,9 +124,9 @@ presets:
       ref_boundary_particles: 2.43e+4
       ref_dt: 3.6e-4             # [s] mean CFL step of the 6 s run at dp 0.047 m (16,646 steps)
       particle_steps_per_s_per_thread: 1.4e+6   # 0-1.5 s window: 2.26e6 particle-steps/s on 2 threads (b2f2fed) / (2 x 0.8)
-      cost_factors:              # 6 s at dp 0.047 m, 2 threads, idle: DBC 239.9 s, mDBC 600.0 s (b2f2fed);
-        - {match: {bc: mdbc}, factor: 2.5}              # mDBC2 with no-penetration 1.43 x mDBC (bedd01c:
-        - {match: {mdbc_slip: noslip}, factor: 1.43}    # 823.9 s against 577.2 s; the ghost-node work is unchanged)
+      cost_factors:              # 6 s at dp 0.047 m, 2 threads, idle: DBC 164.5 s, mDBC 266.5 s (59bb06f, one after
+        - {match: {bc: mdbc}, factor: 1.62}             # the other); mDBC2 with no-penetration 1.43 x mDBC (bedd01c:
+        - {match: {mdbc_slip: noslip}, factor: 1.43}    # 823.9 s against 577.2 s; not remeasured at 59bb06f)
 
 # --- where things go (relative to the working directory; {preset} and {case} are filled in)
 results_dir: results/{preset}
