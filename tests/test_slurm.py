@@ -162,9 +162,11 @@ def test_scancel_of_a_running_job_resumes_from_its_checkpoint(tmp_path):
     cpus = _cluster_or_skip()
     config = tmp_path / "one_run.yaml"
     config.write_text(yaml.safe_dump({"axes": {"n_p": [0.4], "kappa": [1.0], "bc": ["dbc_all"]},
-                                      # long enough (about 25 s at 2 threads) to be still running
-                                      # when scancel arrives: at 0.3 s it ended in 5 s, first
-                                      "fixed": {"t_end": 1.5, "output_interval": 0.01}}))
+                                      # long enough to be still running when scancel arrives: the
+                                      # first progress line comes after 10 s, and at 59bb06f a
+                                      # 1.5 s window ended in 10.7 s (then the signal came during
+                                      # the output and the retry started over); 4 s takes ~30 s
+                                      "fixed": {"t_end": 4.0, "output_interval": 0.01}}))
     env = _cluster_env()
     env["PATH"] = os.path.dirname(sys.executable) + os.pathsep + env.get("PATH", "")
     cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(tmp_path),
