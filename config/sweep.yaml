@@ -15,8 +15,8 @@
 preset: default
 
 # --- the default sweep: the paper's grid (3 resolutions x kappa x DBC/mDBC, no mDBC at the
-# coarsest: 10 runs) at resolutions and a window sized for a 2-core machine (README, "What the
-# default sweep is": its run time is not yet measured on an idle machine).
+# coarsest: 10 runs) at resolutions and a window sized for a 2-core machine (README, "What it
+# costs": 11.4 min from a fresh clone at 9d684d9, 23.9 min at 28d0dd0 in a slower hour).
 case: capasso2021          # config/cases/<case>.yaml (or a path to a case file)
 s: 0.01                    # [m] gate-wall thickness; dp = s / n_p
 axes:
