@@ -129,7 +129,7 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out,
     from their fluid neighbours, as per-thread fixed-point sums into ``b_rates`` (threads x
     boundary particles + LANES, int64, zero on entry; ``collect_boundary_rates`` sums them) when
     ``dbc_rates``: False where no boundary particle is DBC (all mDBC), which saves those terms
-    (measured: a 1.09 x faster fluid loop under mDBC, docs/performance.md item 13).
+    (measured: a 1.09 x faster fluid loop under mDBC, docs/performance.md item 14).
 
     pos: the float64 fluid state (its x, y, z rows place the stencil exactly as the sort did);
     fluid, bound: float32 views (single.py); k: float32 pair constants; gravity [m/s^2] float64.

@@ -176,7 +176,7 @@ def share_evenly(items: np.ndarray) -> np.ndarray:
     The wet ghost nodes come in cell order, and neighbouring ones cost alike: on SPHERIC2 at
     t = 0.7 s the first half held 59 % of the candidates, so one thread had most of the work.
     Interleaved, the threads get even shares (measured: the mDBC densities 1.09 x faster,
-    docs/performance.md item 13); each ghost node is computed alone, so nothing else changes.
+    docs/performance.md item 15); each ghost node is computed alone, so nothing else changes.
     """
     threads = numba.get_num_threads()
     return np.concatenate([items[t::threads] for t in range(threads)]) if threads > 1 else items

@@ -197,15 +197,15 @@ class Simulation:
         """mDBC (or mDBC2) boundary densities, and for mDBC2 the on flags and viscous velocities."""
         bs, c = self.bs, self.case
         args = (single_view(self.f32), self.fcells.start, self.grid_args, self.pair_constants32, self.centre, DET_MIN)
-        stencils = (self._rows, self._stencils, self._stencils_stored)
+        ghost_rows = (self._rows, self._stencils, self._stencils_stored)   # scratch, stored rows, whether to use them
         if self.mdbc2:       # (the gate's acceleration at t^n: with mdbc_corrector also in the corrector)
             slip = NOSLIP if c["mdbc_slip"] == "noslip" else FREESLIP
             mdbc2_state(self.nb, self._bound(), bs, self.bi[MODE], *args, c["dp"], self.d.c0, c["gravity"],
                         self.bi[GATE], integrator.gate_acceleration(c["gate"], self.t), slip, self._mdbc_work,
-                        *stencils, self._near)
+                        *ghost_rows, self._near)
         else:
             mdbc_density(self.nb, self._bound(), bs[GX], bs[GY], bs[GZ], self.bi[MODE], *args,
-                         self._mdbc_work, *stencils, self._near)
+                         self._mdbc_work, *ghost_rows, self._near)
 
     def _rates(self, corrector: bool = False) -> None:
         """Boundary state, then the pair loop (fluid rates and the boundary's DBC density rates) at
