@@ -21,6 +21,7 @@ from .mdbc import DET_MIN, find_ghost_stencils, ghost_stencils, mdbc_density, md
 from .mdbc2 import FREESLIP, NOSLIP, mdbc2_state, no_penetration_velocities
 from .output import build_dataset, run_attributes
 from .parity import hydrostatic_coefficients, parity_constants
+from .progress import progress_line
 from .sensors import place_sensors
 from .single import BOUNDARY_SINGLE_ROWS, aligned_rows, fill_single, fill_viscous_rows, single_constants, single_view
 from .state import (AX, AY, AZ, BODY, BOUND_ROWS, C, DRHO, EOS_ROWS, FLUID_ROWS, GATE, GX, GY, GZ, MODE, ON,
@@ -399,33 +400,8 @@ class Simulation:
 
     def _report_progress(self, now: float) -> None:
         """One progress line; rate and ETA from the steps after the first (compiling) one."""
-        t_end = self.case["t_end"]
-        rate, eta = progress_rate_and_eta(self._warm, now, self.t, self.steps, t_end)
-        print(f"t = {self.t:.4f} / {t_end:.4f} s  step {self.steps}  dt {self.dt:.3e} s  {rate:.2f} steps/s  "
-              f"ETA {_hms(eta)}  excluded {self.excluded}", file=sys.stderr, flush=True)
-
-
-def progress_rate_and_eta(warm, now: float, t: float, steps: int, t_end: float
-                          ) -> tuple[float, float]:
-    """(steps per wall second, seconds left) measured since ``warm = (wall, t, steps)``.
-
-    ``warm`` is taken after a segment's first step, so numba's compilation (tens of seconds,
-    all inside that step) counts in neither. No step since then (or no ``warm``): (0, NaN),
-    printed as an unknown ETA.
-    """
-    if warm is None:
-        return 0.0, math.nan
-    wall = now - warm[0]
-    if not (wall > 0 and t > warm[1] and steps > warm[2]):
-        return 0.0, math.nan
-    return (steps - warm[2]) / wall, wall * (t_end - t) / (t - warm[1])
-
-
-def _hms(seconds: float) -> str:
-    if not math.isfinite(seconds):
-        return "--:--:--"
-    s = int(seconds)
-    return f"{s // 3600:d}:{s % 3600 // 60:02d}:{s % 60:02d}"
+        print(progress_line(self.t, self.case["t_end"], self.steps, self.dt, self.excluded, self._warm, now),
+              file=sys.stderr, flush=True)
 
 
 def _swap_sorted(data: np.ndarray, sorted_: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:

@@ -4,7 +4,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from solver.simulation import Simulation, progress_rate_and_eta
+from solver.progress import progress_rate_and_eta
+from solver.simulation import Simulation
 
 # a run whose first step took 30 s (compiling) and reached t = 1 ms; 10 more steps then took 1 s
 # and advanced 10 ms: 0.989 s left at 10 ms per wall second -> 98.9 s. Counting the compilation,
