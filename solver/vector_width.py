@@ -2,7 +2,8 @@
 
 LLVM's x86 back end compiles for 256-bit vectors even on CPUs with AVX-512 (its tuning flag
 ``prefer-256-bit``, set for Intel server parts since Skylake-SP, whose clock dropped in 512-bit
-code).  The pair loops (interaction.py) are float32 and branch-free, and run 1.3 x faster with
+code; LLVM leaves it clear for AMD Zen 4, so a 256-bit build sets it explicitly).  The pair
+loops (interaction.py) are float32 and branch-free, and run 1.3 x faster with
 512-bit vectors on this project's 2-core Xeon (Emerald Rapids; docs/performance.md).  So, on
 import of the package, Numba is asked to compile for the host CPU with that flag cleared, and
 the candidate ranges are padded to 16 float32 lanes instead of 8 (single.padded_end).
@@ -54,10 +55,15 @@ def choose_bits(env: Mapping[str, str], has_avx512: bool) -> int:
 
 def configure(env: Mapping[str, str] = os.environ) -> int:
     """Set Numba's compile target for the chosen width; returns the width in bits."""
-    bits = choose_bits(env, host_has_avx512())
-    if bits == 512:
+    has_avx512 = host_has_avx512()
+    bits = choose_bits(env, has_avx512)
+    own_target = env.get("NUMBA_CPU_NAME") or env.get("NUMBA_CPU_FEATURES")
+    if has_avx512 and not own_target:
+        # set the flag either way: LLVM's tuning for some AVX-512 CPUs (AMD Zen 4) leaves it
+        # clear, so that code built for "256" would use 512-bit vectors without it
         numba.config.CPU_NAME = llvm.get_host_cpu_name()
-        numba.config.CPU_FEATURES = llvm.get_host_cpu_features().flatten() + ",-prefer-256-bit"
+        flag = "-prefer-256-bit" if bits == 512 else "+prefer-256-bit"
+        numba.config.CPU_FEATURES = llvm.get_host_cpu_features().flatten() + "," + flag
     return bits
 
 
