@@ -43,12 +43,17 @@ def host_has_avx512() -> bool:
     return all(features.get(name, False) for name in AVX512_FEATURES)
 
 
+def own_numba_target(env: Mapping[str, str]) -> bool:
+    """Whether the user set Numba's compile target (NUMBA_CPU_NAME or NUMBA_CPU_FEATURES)."""
+    return bool(env.get("NUMBA_CPU_NAME") or env.get("NUMBA_CPU_FEATURES"))
+
+
 def choose_bits(env: Mapping[str, str], has_avx512: bool) -> int:
     """The vector width in bits (256 or 512) for the environment ``env`` and the host's AVX-512."""
     value = env.get(ENV_KEY, "auto").strip().lower() or "auto"
     if value not in ALLOWED:
         raise ValueError(f"{ENV_KEY}={env.get(ENV_KEY)!r} is not allowed: use one of {', '.join(ALLOWED)}")
-    if env.get("NUMBA_CPU_NAME") or env.get("NUMBA_CPU_FEATURES"):
+    if own_numba_target(env):
         return 256                # the user's own Numba target: leave it as it is
     return 512 if value in ("auto", "512") and has_avx512 else 256
 
@@ -57,8 +62,7 @@ def configure(env: Mapping[str, str] = os.environ) -> int:
     """Set Numba's compile target for the chosen width; returns the width in bits."""
     has_avx512 = host_has_avx512()
     bits = choose_bits(env, has_avx512)
-    own_target = env.get("NUMBA_CPU_NAME") or env.get("NUMBA_CPU_FEATURES")
-    if has_avx512 and not own_target:
+    if has_avx512 and not own_numba_target(env):
         # set the flag either way: LLVM's tuning for some AVX-512 CPUs (AMD Zen 4) leaves it
         # clear, so that code built for "256" would use 512-bit vectors without it
         numba.config.CPU_NAME = llvm.get_host_cpu_name()
