@@ -112,6 +112,9 @@ PARAMETERS: dict[str, Parameter] = {
     "gauge_mass_limit": Parameter(0.5, float, "free surface where the kernel-weighted mass falls to this "
                                   "fraction of the in-fluid reference [-] (Capasso eq. 15)",
                                   above=0.0, maximum=1.0),
+    "probe_min_shepard": Parameter(0.1, float, "a pressure probe reads 0 Pa (dry) where the Shepard sum of the fluid, "
+                                   "sum V_b W, is below this [-] ([DSPH] MeasureTool -kclimit)", minimum=0.0,
+                                   maximum=1.0),
     "probe_offset": Parameter(1.0, float, "pressure probes sit this many h in front of their face, along its "
                               "outward normal [-]", minimum=0.0, maximum=4.0),
     "threads": Parameter(0, int, "numba threads; 0 = all cores", minimum=0),
@@ -167,8 +170,6 @@ RESUME_EXTEND_KEYS = ("t_end", "output_interval")
 
 # Artificial-viscosity singularity guard: eta^2 = 0.01 h^2 ([MON]; docs/physics.md section 5).
 ETA2_FACTOR = 0.01
-# Shepard sum below which a pressure probe is taken as dry (no fluid within the kernel) [-].
-PROBE_MIN_SHEPARD = 0.1
 # mDBC needs three particle layers normal to the fluid (Capasso et al. 2021, section 4.1); a wall or
 # gate with `thicken: true` is built this many layers thick (solver/lattice.py).
 MIN_MDBC_LAYERS = 3

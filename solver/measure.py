@@ -10,7 +10,7 @@
   read as depth.
 - Pressure at a point: Shepard-normalised SPH interpolation over fluid particles,
   p(x) = sum_b p_b V_b W / sum_b V_b W (Shepard 1968), 0 when the Shepard sum is below
-  defaults.PROBE_MIN_SHEPARD (no fluid at the probe).
+  the case key probe_min_shepard (no fluid at the probe; MeasureTool's -kclimit).
 - Wall pressure at a probe (``wall_pressure``): the pressure of the wall itself at the probe's
   point on its face, p = sum_b p_b W(x_b - x_face) / sum_b W over the boundary particles of the
   first layer (ghost offset below WALL_LAYER_FACTOR dp) within 2h whose normal lies within

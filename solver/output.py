@@ -23,6 +23,8 @@ VARIABLES = {
     # name: (dims, units, long_name)
     "water_level": (("time", "gauge"), "m", "free-surface height above the tank floor (MeasureTool mass rule)"),
     "pressure": (("time", "probe"), "Pa", "gauge pressure, Shepard-normalised SPH interpolation"),
+    "probe_kernel_sum": (("time", "probe"), "1", "Shepard sum of the fluid at the probe, sum V_b W (MeasureTool's "
+                         "kcorr); the probe reads 0 Pa where it is below probe_min_shepard"),
     "wall_pressure": (("time", "probe"), "Pa", "gauge pressure of the first wall layer at the probe's face "
                       "point, kernel-weighted over the boundary particles facing along its normal"),
     "force": (("time", "component"), "N", "total force of the fluid on the bodies"),
@@ -39,7 +41,7 @@ ATTRIBUTE_UNITS = {
     "dp": "m", "kappa": "1", "t_end": "s", "output_interval": "s", "alpha": "1", "visco_bound_factor": "1",
     "delta": "1", "coef_sound": "1", "h_swl": "m", "cfl": "1", "rho0": "kg m-3", "gravity": "m s-2",
     "rho_min": "kg m-3", "rho_max": "kg m-3", "boundary_layers": "1", "gauge_spacing": "1",
-    "gauge_mass_limit": "1", "probe_offset": "1", "threads": "1", "max_excluded_fraction": "1", "dt_min": "s",
+    "gauge_mass_limit": "1", "probe_min_shepard": "1", "probe_offset": "1", "threads": "1", "max_excluded_fraction": "1", "dt_min": "s",
     "checkpoint_interval": "s", "snapshot_interval": "s",
     "h": "m", "c0": "m s-1", "particle_mass": "kg", "boundary_layers_used": "1", "probe_offset_m": "m",
     "gate_acceleration": "m s-2", "gate_lift": "m",

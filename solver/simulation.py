@@ -11,7 +11,7 @@ import numpy as np
 
 from . import cells, eos, guards, integrator, measure
 from .boundary import MDBC
-from .defaults import ETA2_FACTOR, PROBE_MIN_SHEPARD
+from .defaults import ETA2_FACTOR
 from .derived import Derived, derive
 from .geometry import build_particles, geometry_attributes
 from .interaction import (boundary_rate_sums, collect_boundary_rates, count_pairs, fixed_point_quantum, fluid_rates,
@@ -296,11 +296,12 @@ class Simulation:
         sm, sv, spv = self._kernel_sums(points)
         levels = measure.free_surface_levels(sm[: ng * nz].reshape(ng, nz), s.gauge_z,
                                              c["gauge_mass_limit"] * c["rho0"])
-        pressure = measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], PROBE_MIN_SHEPARD)
+        pressure = measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], c["probe_min_shepard"])
         wall_pressure = self._wall_pressures()
         v = self.fs[VX:VZ + 1, : self.nf]
         self._clock("sampling", t0)
-        return {"time": self.t, "water_level": levels, "pressure": pressure, "wall_pressure": wall_pressure,
+        return {"time": self.t, "water_level": levels, "pressure": pressure,
+                "probe_kernel_sum": sv[ng * nz:], "wall_pressure": wall_pressure,
                 "force": self._body_force(),
                 "dt": self.dt_cfl, "fluid_mass": self.nf * d.mass, "kinetic_energy": 0.5 * d.mass * float(np.sum(v * v)),
                 "excluded": self.excluded}

@@ -6,11 +6,16 @@ from solver.case import load_case
 from solver.simulation import Simulation
 
 CASE = "config/cases/hydrostatic.yaml"
+trapezoid = getattr(np, "trapezoid", None) or np.trapz   # numpy >= 2 renamed trapz
 
 
 @pytest.fixture(scope="module")
 def settled():
     case = load_case(CASE)
+    # two more probes: one with its whole kernel support (radius 2h = 0.035 m) inside the water,
+    # one above the water by more than 2h
+    case["probes"] += [{"name": "middle", "x": 0.05, "y": 0.05, "z": 0.05},
+                       {"name": "above", "x": 0.05, "y": 0.05, "z": 0.145}]
     sim = Simulation(case)
     speeds = []
     ds = sim.run(hook=lambda s: speeds.append(float(np.sqrt((s.fs[3:6, : s.nf] ** 2).sum(0)).max())))
@@ -40,3 +45,44 @@ def test_water_stays_still_and_nothing_is_lost(settled):
     assert speeds[len(speeds) // 2:].max() < bound, speeds.max()
     assert sim.excluded == 0
     assert int(ds.excluded[-1]) == 0
+
+
+def test_probe_kernel_sum_is_one_inside_the_water_and_zero_above(settled):
+    """The Shepard sum sum V_b W is a partition of unity where the support lies in the fluid."""
+    _, _, ds, _ = settled
+    late = ds.where(ds.time >= 0.5 * ds.attrs["t_end"], drop=True)
+    inside = late.probe_kernel_sum.sel(probe="middle")
+    assert np.all(np.abs(inside - 1.0) < 0.02), inside.values
+    assert np.all(late.probe_kernel_sum.sel(probe="above") == 0.0)
+    assert np.all(late.pressure.sel(probe="above") == 0.0)
+    # the bottom probe's support reaches below the floor (z < 0), where there is no fluid: its sum
+    # is the share of the kernel above the floor
+    bottom = late.probe_kernel_sum.sel(probe="bottom")
+    expected = 1.0 - kernel_share_beyond_plane(float(ds.probe_z.sel(probe="bottom")), ds.attrs["h"])
+    assert np.all(np.abs(bottom - expected) < 0.015), (bottom.values, expected)
+
+
+def kernel_share_beyond_plane(d: float, h: float) -> float:
+    """Integral of the 3D Wendland C2 kernel (Wendland 1995) over the half-space beyond a plane at
+    distance d from its centre, by quadrature of its 1D marginal 2 pi int_|z|^2h W(r) r dr."""
+    a_d = 21.0 / (16.0 * np.pi * h ** 3)
+
+    def w(r):
+        return a_d * np.clip(1.0 - r / (2.0 * h), 0.0, None) ** 4 * (2.0 * r / h + 1.0)
+
+    z = np.linspace(d, 2.0 * h, 801)
+    marginal = [2.0 * np.pi * trapezoid(w(r) * r, r) for r in (np.linspace(zz, 2.0 * h, 801) for zz in z)]
+    return float(trapezoid(marginal, z))
+
+
+def test_probe_reads_zero_below_its_shepard_limit():
+    """probe_min_shepard (MeasureTool's -kclimit): a probe whose Shepard sum lies below it reads 0 Pa."""
+    readings = {}
+    for limit in (0.1, 0.99):
+        case = load_case(CASE, [f"probe_min_shepard={limit}", "t_end=0.04"])
+        ds = Simulation(case).run()
+        readings[limit] = ds
+    ks = readings[0.1].probe_kernel_sum.sel(probe="bottom")
+    assert np.all((ks > 0.1) & (ks < 0.99)), ks.values
+    assert np.all(readings[0.1].pressure.sel(probe="bottom") > 0.0)
+    assert np.all(readings[0.99].pressure.sel(probe="bottom") == 0.0)
