@@ -5,7 +5,8 @@ in the order of ``params.sweep["points"]``. Outputs (each written atomically: te
 in the same directory, then ``os.replace``):
 
 * levels.nc      water_level(<axes...>, time, gauge)
-* pressures.nc   pressure(<axes...>, time, probe)
+* pressures.nc   pressure(<axes...>, time, probe) and the probes' Shepard sums,
+                 probe_kernel_sum(<axes...>, time, probe) (where every run file has them)
 * forces.nc      force(<axes...>, time, component)
 * diagnostics.nc dt, fluid_mass, kinetic_energy (<axes...>, time) and the per-run scalars
                  (h, c0, n_fluid, n_boundary, steps, wall_time_s, excluded_particles, ...)
@@ -40,7 +41,7 @@ from analysis._atomic import atomic_write  # noqa: E402
 
 GROUPS = {
     "levels": ["water_level"],
-    "pressures": ["pressure"],
+    "pressures": ["pressure", "probe_kernel_sum"],
     "forces": ["force"],
     "diagnostics": ["dt", "fluid_mass", "kinetic_energy"],
 }
@@ -239,10 +240,10 @@ def combine(run_files, sweep: dict, outputs: dict) -> None:
     for group, variables in GROUPS.items():
         data_vars = {}
         for var in variables:
-            if var in first:
+            if all(var in ds for ds in runs):
                 data_vars[var] = stack(var)
-            else:
-                log.warning("variable %s not in the run files; left out of %s", var, group)
+            else:   # e.g. run files written before the variable existed
+                log.warning("variable %s not in every run file; left out of %s", var, group)
         dims = set()
         for da in data_vars.values():
             dims |= set(da.dims)
