@@ -45,6 +45,9 @@ GROUPS = {
     "forces": ["force"],
     "diagnostics": ["dt", "fluid_mass", "kinetic_energy"],
 }
+# variables that run files written before they existed lack: left out of the group (with a
+# warning) unless every run has them; a run missing any other variable is an error
+OPTIONAL = {"probe_kernel_sum"}
 # per-run scalar attributes that are stored as variables over the axes (in diagnostics.nc
 # and runs.csv) because they differ between runs
 RUN_SCALARS = [
@@ -240,10 +243,12 @@ def combine(run_files, sweep: dict, outputs: dict) -> None:
     for group, variables in GROUPS.items():
         data_vars = {}
         for var in variables:
-            if all(var in ds for ds in runs):
+            if var in OPTIONAL and not all(var in ds for ds in runs):
+                log.warning("variable %s not in every run file (older runs); left out of %s", var, group)
+            elif var in first:
                 data_vars[var] = stack(var)
-            else:   # e.g. run files written before the variable existed
-                log.warning("variable %s not in every run file; left out of %s", var, group)
+            else:
+                log.warning("variable %s not in the run files; left out of %s", var, group)
         dims = set()
         for da in data_vars.values():
             dims |= set(da.dims)
