@@ -97,13 +97,14 @@ presets:
   # resolution sweep whose finest dp (0.035 m) takes about an hour on 2 cores; mDBC beside DBC
   # at the reference dp (mDBC needs 3 layers across the 0.161 m box: dp <= 0.053 m), and mDBC2
   # (no-slip, with its no-penetration correction) there too, and the paper's DBC label (`dbc`: DBC
-  # on the tank, mDBC on the box, which is dry at t = 0; Capasso et al. 2021, section 4.1). 6 runs.
+  # on the surfaces the water touches at t = 0, mDBC on the dry ones, the box among them; Capasso
+  # et al. 2021, section 4.1). 6 runs.
   # The tables put the reference run's row (data/experimental/spheric_test2/) beside ours.
   spheric2:
     case: spheric_test2
     axes:
       dp: [0.06, 0.047, 0.035]
-      bc: [dbc_all, dbc, mdbc]           # dbc: the paper's DBC label (DBC on the tank, mDBC on the dry box)
+      bc: [dbc_all, dbc, mdbc]           # dbc: the paper's DBC label (mDBC on the surfaces dry at t = 0: the box, ...)
       mdbc_slip: [vel0, noslip]          # noslip: mDBC2 (solver/mdbc2.py) ...
       mdbc_no_penetration: [false, true]  # ... which runs with its no-penetration correction
     exclude:
