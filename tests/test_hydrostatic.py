@@ -75,14 +75,12 @@ def kernel_share_beyond_plane(d: float, h: float) -> float:
     return float(trapezoid(marginal, z))
 
 
-def test_probe_reads_zero_below_its_shepard_limit():
-    """probe_min_shepard (MeasureTool's -kclimit): a probe whose Shepard sum lies below it reads 0 Pa."""
-    readings = {}
-    for limit in (0.1, 0.99):
-        case = load_case(CASE, [f"probe_min_shepard={limit}", "t_end=0.04"])
-        ds = Simulation(case).run()
-        readings[limit] = ds
-    ks = readings[0.1].probe_kernel_sum.sel(probe="bottom")
+def test_probe_reads_zero_below_its_shepard_limit(settled):
+    """probe_min_shepard (MeasureTool's -kclimit): a probe whose Shepard sum lies below it reads 0 Pa.
+    The settled run has the default limit, 0.1; a short run raises it above the bottom probe's sum."""
+    _, _, default, _ = settled
+    ks = default.probe_kernel_sum.sel(probe="bottom")
     assert np.all((ks > 0.1) & (ks < 0.99)), ks.values
-    assert np.all(readings[0.1].pressure.sel(probe="bottom") > 0.0)
-    assert np.all(readings[0.99].pressure.sel(probe="bottom") == 0.0)
+    assert np.all(default.pressure.sel(probe="bottom") > 0.0)
+    strict = Simulation(load_case(CASE, ["probe_min_shepard=0.99", "t_end=0.04"])).run()
+    assert np.all(strict.pressure.sel(probe="bottom") == 0.0)

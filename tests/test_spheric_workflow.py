@@ -38,7 +38,8 @@ def test_paper_size_preset_lists_the_reference_run_and_the_sweep(tmp_path):
     out = proc.stdout + proc.stderr
     assert job_counts(out)["run_point"] == 6
     vel0, mdbc2 = "mdbc_no_penetration~false/mdbc_slip~vel0", "mdbc_no_penetration~true/mdbc_slip~noslip"
-    for point in (f"bc~dbc_all/dp~0.047/{vel0}", f"bc~dbc/dp~0.047/{vel0}", f"bc~mdbc/dp~0.047/{vel0}", f"bc~mdbc/dp~0.047/{mdbc2}",
+    for point in (f"bc~dbc_all/dp~0.047/{vel0}", f"bc~dbc/dp~0.047/{vel0}", f"bc~mdbc/dp~0.047/{vel0}",
+                  f"bc~mdbc/dp~0.047/{mdbc2}",
                   f"bc~dbc_all/dp~0.035/{vel0}", f"bc~dbc_all/dp~0.06/{vel0}"):
         assert f"runs/{point}/run.nc" in out
     for bc in ("mdbc", "dbc"):
