@@ -71,8 +71,10 @@ def test_front_advances_monotonically_and_not_faster_than_ritter(dam_break):
 
 # Measured 2026-12-20 (77fdde7), speed / Ritter over this window: 0.69 here; in a 0.04 m wide
 # channel 0.68 at dp 0.01 and 0.74 at dp 0.005 (6,400 particles, 67 s), so the lag shrinks with
-# resolution (the front is only a few particles thick); at dp 0.01, alpha 0 gives 0.69, bc mdbc
-# 0.63 and diffusion none 0.59.  A run fine enough for the 15 % band is too long for the suite.
+# resolution (the front is only a few particles thick), and a 0.1 m deep, 0.4 m long column at
+# dp 0.01 gave 0.55 up to the rarefaction's return (t = 0.40 s); at dp 0.01, alpha 0 gives 0.69,
+# bc mdbc 0.63, diffusion none 0.59 and negative pressures clamped to 0 (not an option) 0.73.
+# A run fine enough for the 15 % band is too long for the suite.
 @pytest.mark.xfail(reason="measured 0.69 x 2 sqrt(g h0) over t = 0.15-0.25 s at dp 0.01 (0.75 at 0.3 s; "
                           "0.70 with visco_bound_factor 0, so not the floor's viscous drag; 0.74 at dp "
                           "0.005), below the 15 % band", strict=True)
