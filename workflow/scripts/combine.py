@@ -46,7 +46,8 @@ GROUPS = {
     "diagnostics": ["dt", "fluid_mass", "kinetic_energy"],
 }
 # variables that run files written before they existed lack: left out of the group (with a
-# warning) unless every run has them; a run missing any other variable is an error
+# warning) unless every run has them.  Any other variable is left out (with a warning) only when
+# the first run file lacks it; present there but missing from a later one, it stops the combine
 OPTIONAL = {"probe_kernel_sum"}
 # per-run scalar attributes that are stored as variables over the axes (in diagnostics.nc
 # and runs.csv) because they differ between runs
