@@ -1,9 +1,23 @@
-"""A coarse dry-bed dam break: mass conservation and Ritter's front speed 2 sqrt(g h0).
+"""A dry-bed dam break in a narrow channel: mass conservation and Ritter's front speed 2 sqrt(g h0).
 
-Ritter 1892 (the shallow-water dry-bed dam break; e.g. Stoker 1957, Water Waves, ch. 10.8): the
-front runs at 2 sqrt(g h0) from the first instant. A real column first has to accelerate
-(Martin & Moyce 1952), so the speed is compared over a window after that: from
-t sqrt(g / h0) = 1 to t = 0.25 s, before the front reaches the end wall at x = 1 m.
+Ritter 1892 (the shallow-water dry-bed dam break on a frictionless bed; e.g. Stoker 1957, Water
+Waves, ch. 10.8): the front runs at 2 sqrt(g h0) from the first instant. A real column first has
+to accelerate (Martin & Moyce 1952), so the speed is compared over a window after that.
+
+What sets the size of the case (measured 2026-12-20 at f331647, max-x front, in a 0.04 m wide
+channel, h0 = 0.2 m, x0 = 0.1 m, speed / 2 sqrt(g h0) in 0.05 s windows):
+
+- The front stops accelerating at t sqrt(g / h0) = 2.8 (t = 0.40 s). Over t = 0.143-0.25 s,
+  the window used before, it is still accelerating (from 0.63 to 0.79 at dp 0.005 m), so a speed
+  fitted there is low at any dp.
+- The plateau depends on the resolution, because the front is only a few particles thick:
+  0.69 at dp = h0 / 20 (0.01 m) and 0.856 at dp = h0 / 40 (0.005 m); 0.874 at h0 / 40 with
+  visco_bound_factor 0.
+- Ritter's bed is frictionless, so the walls get no artificial viscosity here
+  (visco_bound_factor 0, DualSPHysics' ViscoBoundFactor).
+- The run: 6,400 fluid particles, about 8,600 steps, about 2 min on 2 cores.
+- Broken physics fails the speed test: diffusion none gives 0.837, alpha 0.1 gives 0.815, and
+  0.9 g in the momentum equation gives 0.829.
 """
 import math
 
@@ -15,15 +29,20 @@ from solver.simulation import Simulation
 
 H0 = 0.2      # initial column height [m]
 X0 = 0.1      # initial column length [m]
+WIDTH = 0.04  # channel width [m]: 8 particles across, enough for a front of the right speed
+DP = 0.005    # [m]: h0 / 40; h0 / 20 gives 0.69 x Ritter (module docstring)
+T_END = 0.5   # [s] the front is at about 1.09 m then, short of the end wall at 1.3 m
+ACCELERATED = 2.8   # t sqrt(g / h0) from which the front speed is steady (module docstring)
 
 
 def dam_break_case():
     case = complete_case({
-        "name": "small_dam_break",
-        "dp": 0.01, "kappa": 1.0, "t_end": 0.25, "output_interval": 0.01,
-        "tank": {"length": 1.0, "width": 0.1, "height": 0.3, "lid": False},
-        "fluid": [{"name": "column", "min": [0.0, 0.0, 0.0], "max": [X0, 0.1, H0]}],
-        "gauges": [{"name": "G", "x": 0.05, "y": 0.05}],
+        "name": "channel_dam_break",
+        "dp": DP, "kappa": 1.0, "t_end": T_END, "output_interval": 0.01,
+        "visco_bound_factor": 0.0,      # a frictionless bed, as Ritter's
+        "tank": {"length": 1.3, "width": WIDTH, "height": 0.3, "lid": False},
+        "fluid": [{"name": "column", "min": [0.0, 0.0, 0.0], "max": [X0, WIDTH, H0]}],
+        "gauges": [{"name": "G", "x": 0.05, "y": WIDTH / 2}],
     })
     validate_case(case)
     return case
@@ -69,18 +88,10 @@ def test_front_advances_monotonically_and_not_faster_than_ritter(dam_break):
     assert np.all(travelled <= ritter * t + case["dp"]), (travelled, ritter * t)
 
 
-# Measured 2026-12-20 (77fdde7), speed / Ritter over this window: 0.69 here; in a 0.04 m wide
-# channel 0.68 at dp 0.01 and 0.74 at dp 0.005 (6,400 particles, 67 s), so the lag shrinks with
-# resolution (the front is only a few particles thick), and a 0.1 m deep, 0.4 m long column at
-# dp 0.01 gave 0.55 up to the rarefaction's return (t = 0.40 s); at dp 0.01, alpha 0 gives 0.69,
-# bc mdbc 0.63, diffusion none 0.59 and negative pressures clamped to 0 (not an option) 0.73.
-# A run fine enough for the 15 % band is too long for the suite.
-@pytest.mark.xfail(reason="measured 0.69 x 2 sqrt(g h0) over t = 0.15-0.25 s at dp 0.01 (0.75 at 0.3 s; "
-                          "0.70 with visco_bound_factor 0, so not the floor's viscous drag; 0.74 at dp "
-                          "0.005), below the 15 % band", strict=True)
-def test_front_speed_is_ritters_after_the_initial_acceleration(dam_break):
+def test_front_speed_is_ritters_once_accelerated(dam_break):
     case, _, _, t, front = dam_break
-    ritter = 2.0 * math.sqrt(case["gravity"] * H0)
-    window = t >= math.sqrt(H0 / case["gravity"])            # t sqrt(g / h0) >= 1: accelerated
+    g = case["gravity"]
+    ritter = 2.0 * math.sqrt(g * H0)
+    window = t >= ACCELERATED * math.sqrt(H0 / g)            # t = 0.40-0.50 s
     speed = np.polyfit(t[window], front[window], 1)[0]       # least-squares front speed [m/s]
     assert speed == pytest.approx(ritter, rel=0.15), speed / ritter
