@@ -43,8 +43,10 @@ class Simulation:
         self.d: Derived = derive(case)
         self.progress = progress
         self.progress_every = progress_every
-        if case["threads"]:
-            numba.set_num_threads(min(case["threads"], numba.config.NUMBA_NUM_THREADS))
+        # numba's thread count is process-wide: set it for every run, so that threads = 0 (all
+        # cores) after an in-process run on fewer threads gets all cores back
+        all_cores = numba.config.NUMBA_NUM_THREADS
+        numba.set_num_threads(min(case["threads"] or all_cores, all_cores))
         self.threads = numba.get_num_threads()
         self._init_particles()
         self._init_constants()

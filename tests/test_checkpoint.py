@@ -14,6 +14,7 @@ import textwrap
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 import pytest
 import xarray as xr
@@ -102,6 +103,13 @@ def test_thread_count_does_not_change_the_numbers(bc):
         sim = Simulation(load_case(CASE, SETS + ["t_end=0.01", f"threads={threads}"] + bc))
         runs.append(sim.run())
     assert_same_measurements(*runs)
+
+
+def test_threads_zero_gets_every_core_back_after_a_one_thread_run():
+    """numba's thread count is process-wide; threads = 0 means all cores (solver/defaults.py)."""
+    one = Simulation(load_case(CASE, SETS + ["threads=1"]))
+    every = Simulation(load_case(CASE, SETS + ["threads=0"]))
+    assert (one.threads, every.threads) == (1, numba.config.NUMBA_NUM_THREADS)
 
 
 def test_truncated_checkpoint_is_skipped_for_the_previous_one(tmp_path, capsys):
