@@ -29,7 +29,7 @@ from solver.simulation import Simulation
 
 H0 = 0.2      # initial column height [m]
 X0 = 0.1      # initial column length [m]
-WIDTH = 0.04  # channel width [m]: 8 particles across, enough for a front of the right speed
+WIDTH = 0.04  # channel width [m]: 8 particles across at DP
 DP = 0.005    # [m]: h0 / 40; h0 / 20 gives 0.69 x Ritter (module docstring)
 T_END = 0.5   # [s] the front is at about 1.09 m then, short of the end wall at 1.3 m
 ACCELERATED = 2.8   # t sqrt(g / h0) from which the front speed is steady (module docstring)
