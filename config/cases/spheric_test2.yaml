@@ -11,7 +11,7 @@ bc: dbc_all
 t_end: 6.0                     # [s]
 output_interval: 0.01          # gauges every 0.01 s [s]
 alpha: 0.001
-visco_bound_factor: 0.0        # no viscosity between fluid and boundary
+visco_bound_factor: 0.0        # no viscosity between fluid and boundary (so mDBC2 noslip walls act as freeslip: docs/physics.md)
 diffusion: fourtakas
 delta: 0.1
 coef_sound: 20.0
