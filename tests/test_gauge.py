@@ -3,6 +3,8 @@
 DualSPHysics' SWL gauge (JDsGaugeItem.cpp, JGaugeSwl::CalculeCpuT; Capasso et al. 2021, eqs.
 14-15) walks up from the floor and stops at the first wet-to-dry crossing.
 """
+import math
+
 import numpy as np
 import pytest
 
@@ -53,3 +55,33 @@ def test_crossing_is_interpolated_between_the_wet_and_the_dry_sample():
     profile = np.array([1000.0, 1000.0, 750.0, 250.0, 0.0, 900.0, 0.0])
     # 750 -> 250 between z = 0.10 and 0.15: the limit 500 lies half way; the wet sample at 0.25 is spray
     assert first_surface_crossing(profile, Z, 500.0) == pytest.approx(0.125)
+
+
+def test_jet_over_a_dry_floor_reads_its_own_top():
+    """The first wet sample can be in the jet; the surface is the first dry sample above it
+    (docs/measurements.md, as in DualSPHysics)."""
+    profile = np.array([0.0, 0.0, 1000.0, 750.0, 250.0, 0.0, 0.0])
+    assert first_surface_crossing(profile, Z, 500.0) == pytest.approx(0.175)
+
+
+def film_case(layers):
+    """A still film `layers` particles deep on the floor of a 0.2 x 0.2 m tank, h = 2 dp."""
+    case = complete_case({
+        "name": "film", "dp": DP, "kappa": 2.0 / math.sqrt(3.0), "t_end": 0.01, "output_interval": 0.01,
+        "tank": {"length": 0.2, "width": 0.2, "height": 0.1, "lid": False},
+        "fluid": [{"name": "film", "min": [0.0, 0.0, 0.0], "max": [0.2, 0.2, layers * DP]}],
+        "gauges": [{"name": "G", "x": 0.1, "y": 0.1}],
+        "h_swl": layers * DP,
+    })
+    validate_case(case)
+    return case
+
+
+@pytest.mark.parametrize("layers", [1, 2, 3])
+def test_film_one_particle_deep_reads_dry_and_thicker_ones_their_depth(layers):
+    """One layer fills less than half of any sample's kernel (the floor holds half of it at z = 0),
+    so it reads 0; from two layers the free surface cuts the kernel in half, so the level is the
+    depth (docs/measurements.md, "What the gauge's resolution costs")."""
+    level = float(Simulation(film_case(layers)).sample()["water_level"][0])
+    expected = 0.0 if layers == 1 else layers * DP
+    assert level == pytest.approx(expected, abs=0.1 * DP), level / DP
