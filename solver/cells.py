@@ -145,13 +145,27 @@ def neighbour_rows(x, y, z, g, rows):
     within 2h.  A point outside the grid has no rows.  Every pair loop uses this one stencil (a
     superset: pairs still test r < 2h).
     """
+    return _rows_within(x, y, z, g, float(g.pad), rows)
+
+
+@njit(cache=True)
+def rows_within(x, y, z, reach, g, rows):
+    """``neighbour_rows`` for a shorter reach [m] (at most 2h): only the rows, trimmed in x, that
+    come within ``reach`` of the point.  The cells and their order are those of the 2h stencil, so
+    a loop that keeps only the pairs within ``reach`` visits them in the same order."""
+    return _rows_within(x, y, z, g, min(reach * g.inv_size, float(g.pad)), rows)
+
+
+@njit(cache=True, inline="always")
+def _rows_within(x, y, z, g, reach, rows):
+    """The stencil rows within ``reach`` (in y-z cell units, at most g.pad) of a point."""
     if cell_of(x, y, z, g) < 0:
         return 0
     fx = (x - g.ox) * g.inv_size_x + g.pad_x
     fy = (y - g.oy) * g.inv_size + g.pad
     fz = (z - g.oz) * g.inv_size + g.pad
     cx, cy, cz = int(fx), int(fy), int(fz)
-    reach2 = float(g.pad * g.pad)        # (2h in y-z cell units)^2
+    reach2 = reach * reach
     to_x = g.inv_size_x / g.inv_size     # y-z cell units -> x cell units
     n = 0
     for kz in range(cz - g.pad, cz + g.pad + 1):

@@ -25,7 +25,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .cells import neighbour_rows, row_range
+from .cells import neighbour_rows, row_range, rows_within
 from .kernel import wendland_w_unchecked
 from .mdbc import flag_wet_ghosts, share_evenly, solve4, stencil_ghost_sums
 from .simd import FOUR, ONE, TWO, ZERO
@@ -242,7 +242,7 @@ def no_penetration_velocities(nf, fs, bs, bmode, bstart, g, dp, in_offsets, rows
     for i in prange(nf):
         rows = rows_work[numba.get_thread_id()]
         xi, yi, zi = fs[X, i], fs[Y, i], fs[Z, i]
-        n = neighbour_rows(xi, yi, zi, g, rows)
+        n = rows_within(xi, yi, zi, near, g, rows)     # (the 2h stencil trimmed to 1.25 dp: same order)
         sx = sy = sz = cx = cy = cz = 0.0
         for r in range(n):
             for j in row_range(bstart[rows[r, 0]], bstart[rows[r, 1]]):

@@ -70,6 +70,39 @@ def test_stencil_rows_are_trimmed_in_x_to_the_support():
     assert 2.0 * h < farthest <= 2.0 * h + x_cell
 
 
+def test_a_shorter_reach_keeps_every_point_within_it_in_the_same_order():
+    """``rows_within`` (the no-penetration pass's stencil, 1.25 dp): every point within the reach
+    is among its candidates, in the order the 2h stencil visits it (so the pass's sums keep
+    their order), and it offers fewer candidates than the 2h stencil."""
+    rng = np.random.default_rng(3)
+    h = 0.02
+    pts = rng.uniform(0.0, 0.3, size=(3000, 3))
+    grid = cells.make_grid(np.zeros(3), np.full(3, 0.3), 2.0 * h)
+    data = np.vstack([pts.T, np.full(len(pts), 1000.0)])
+    cl = cells.CellList(grid, len(pts))
+    sorted_ = np.empty_like(data)
+    cl.sort(data, sorted_, len(pts), 3, (0.0, np.inf))
+    reach = 0.6 * h
+    rows = np.zeros((cells.MAX_ROWS, 2), np.int64)
+    offered = {"2h": 0, "reach": 0}
+
+    def within(p, stencil):
+        n = stencil(rows)
+        idx = np.concatenate([np.arange(cl.start[lo], cl.start[hi]) for lo, hi in rows[:n]] or [[]]).astype(int)
+        d2 = ((sorted_[:3, idx].T - p) ** 2).sum(-1)
+        return idx, idx[d2 < reach * reach]
+
+    for p in rng.uniform(0.05, 0.25, size=(50, 3)):
+        full, near_full = within(p, lambda r: cells.neighbour_rows(p[0], p[1], p[2], grid.args(), r))
+        short, near_short = within(p, lambda r: cells.rows_within(p[0], p[1], p[2], reach, grid.args(), r))
+        expected = np.flatnonzero(((sorted_[:3].T - p) ** 2).sum(-1) < reach * reach)
+        assert sorted(near_short) == sorted(expected.tolist())
+        assert near_short.tolist() == near_full.tolist()
+        offered["2h"] += full.size
+        offered["reach"] += short.size
+    assert offered["reach"] < 0.5 * offered["2h"]
+
+
 def _perturbed(overrides, threads=1):
     """The hydrostatic box with fluid positions, velocities and densities stirred (every term active)."""
     sim = Simulation(load_case(CASE, overrides + [f"threads={threads}"]))
