@@ -46,18 +46,24 @@ def test_stencil_finds_every_pair_within_2h():
     assert found == expected
 
 
-def test_stencil_rows_are_trimmed_in_x_to_the_support():
-    """Every candidate a row offers lies within 2h of the point in x, plus one narrow x-cell
-    (2h / X_SPLIT with 2h-cells): the trimming that makes the pair loops cheaper
-    (docs/performance.md item 11).  Rows of whole cells would offer candidates up to 4h away."""
-    rng = np.random.default_rng(2)
-    h = 0.02
+def _random_cells(rng, h):
+    """3,000 random points in a 0.3 m cube, sorted into a grid of 2h-cells: (grid, cell list, sorted rows)."""
     pts = rng.uniform(0.0, 0.3, size=(3000, 3))
     grid = cells.make_grid(np.zeros(3), np.full(3, 0.3), 2.0 * h)
     data = np.vstack([pts.T, np.full(len(pts), 1000.0)])
     cl = cells.CellList(grid, len(pts))
     sorted_ = np.empty_like(data)
     cl.sort(data, sorted_, len(pts), 3, (0.0, np.inf))
+    return grid, cl, sorted_
+
+
+def test_stencil_rows_are_trimmed_in_x_to_the_support():
+    """Every candidate a row offers lies within 2h of the point in x, plus one narrow x-cell
+    (2h / X_SPLIT with 2h-cells): the trimming that makes the pair loops cheaper
+    (docs/performance.md item 11).  Rows of whole cells would offer candidates up to 4h away."""
+    rng = np.random.default_rng(2)
+    h = 0.02
+    grid, cl, sorted_ = _random_cells(rng, h)
     x_cell = grid.sides[0]
     rows = np.zeros((cells.MAX_ROWS, 2), np.int64)
     farthest = 0.0
@@ -76,12 +82,7 @@ def test_a_shorter_reach_keeps_every_point_within_it_in_the_same_order():
     their order), and it offers fewer candidates than the 2h stencil."""
     rng = np.random.default_rng(3)
     h = 0.02
-    pts = rng.uniform(0.0, 0.3, size=(3000, 3))
-    grid = cells.make_grid(np.zeros(3), np.full(3, 0.3), 2.0 * h)
-    data = np.vstack([pts.T, np.full(len(pts), 1000.0)])
-    cl = cells.CellList(grid, len(pts))
-    sorted_ = np.empty_like(data)
-    cl.sort(data, sorted_, len(pts), 3, (0.0, np.inf))
+    grid, cl, sorted_ = _random_cells(rng, h)
     reach = 0.6 * h
     rows = np.zeros((cells.MAX_ROWS, 2), np.int64)
     offered = {"2h": 0, "reach": 0}
