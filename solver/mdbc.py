@@ -121,12 +121,14 @@ def flag_wet_ghosts(nb, bound, gox, goy, goz, bmode, fstart, g, rho0, flag):
 
 
 @njit(cache=True, inline="always")
-def stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k):
-    """The 17 sums of ``ghost_sums`` over the first n stencil rows ``rows`` (float32 per row,
-    float64 across rows)."""
-    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+def stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k, with_velocity):
+    """The sums of ``ghost_sums`` over the first n stencil rows ``rows`` (float32 per row,
+    float64 across rows).  ``with_velocity``: pass a constant, so that the compiled loop keeps or
+    drops the velocity sums."""
+    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     for r in range(n):
-        sums = add_sums(sums, ghost_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k))
+        row = ghost_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, with_velocity)
+        sums = add_sums(sums, row)
     return sums
 
 
@@ -143,10 +145,10 @@ def _ghost_densities(wet, bound, gox, goy, goz, fluid, fstart, g, k, centre, det
         # the ghost node in the frame of the float32 copies (single.py)
         sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
         if stored:
-            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, stencils.rows[i], stencils.counts[i], k)
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, stencils.rows[i], stencils.counts[i], k, False)
         else:
             rows = rows_work[numba.get_thread_id()]
-            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, neighbour_rows(gx, gy, gz, g, rows), k)
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, neighbour_rows(gx, gy, gz, g, rows), k, False)
         excess = _extrapolate(sums, work[numba.get_thread_id()], gox[i], goy[i], goz[i], 1.0 / k.h, det_min)
         brho[i] = rho0 + max(excess, 0.0)
 
@@ -184,15 +186,18 @@ def share_evenly(items: np.ndarray) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def add_sums(s, t):
-    """Element-wise sum of two 17-tuples of ghost-node sums (the row's float32 ones into float64)."""
+    """Element-wise sum of two 20-tuples of ghost-node sums (the row's float32 ones into float64)."""
     return (s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3], s[4] + t[4], s[5] + t[5], s[6] + t[6],
             s[7] + t[7], s[8] + t[8], s[9] + t[9], s[10] + t[10], s[11] + t[11], s[12] + t[12],
-            s[13] + t[13], s[14] + t[14], s[15] + t[15], s[16] + t[16])
+            s[13] + t[13], s[14] + t[14], s[15] + t[15], s[16] + t[16], s[17] + t[17], s[18] + t[18],
+            s[19] + t[19])
 
 
 @njit(cache=True, inline="always")
-def ghost_sums(gx, gy, gz, fluid, lo, hi, k):
-    """The 17 distinct sums of the 4x4 system of the ghost node (gx, gy, gz) over fluid[lo:hi].
+def ghost_sums(gx, gy, gz, fluid, lo, hi, k, with_velocity):
+    """The 17 distinct sums of the 4x4 system of the ghost node (gx, gy, gz) over fluid[lo:hi],
+    then (where ``with_velocity``, else zeros) sum V W v, the numerator of mDBC2's Shepard velocity
+    (DualSPHysics v5.4 InteractionMdbc2CorrectionT2, velp1): 20 sums.
 
     With x = (x_f - x_g)/h, V the volume, W the kernel and G = -F h V (grad_g W = G x / h ... scaled):
       row 0:      sum V W [1, x1, x2, x3],       rhs sum V W e
@@ -207,6 +212,7 @@ def ghost_sums(gx, gy, gz, fluid, lo, hi, k):
     support2 = FOUR * h * h
     inv_h = ONE / h
     w0 = w1 = w2 = w3 = wr = g1 = g2 = g3 = g11 = g12 = g13 = g22 = g23 = g33 = gr1 = gr2 = gr3 = ZERO
+    vx = vy = vz = ZERO
     span, hi = candidates(lo, hi)
     for j in span:
         rx = fluid.x[j] - gx              # x_f - x_g
@@ -237,14 +243,18 @@ def ghost_sums(gx, gy, gz, fluid, lo, hi, k):
         gr1 += kg * rx * e
         gr2 += kg * ry * e
         gr3 += kg * rz * e
-    return (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3)
+        if with_velocity:         # (one loop for both: the candidates are loaded and weighed once)
+            vx += kw * fluid.vx[j]
+            vy += kw * fluid.vy[j]
+            vz += kw * fluid.vz[j]
+    return (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3, vx, vy, vz)
 
 
 @njit(cache=True, inline="always")
 def _extrapolate(s, scratch, ox, oy, oz, inv_h, det_min):
     """rho_b - rho0 from the ghost node's sums (of e = rho - rho0): the corrected value and
     gradient, or Shepard if ill-conditioned; 0 with no fluid near."""
-    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s
+    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s[:17]
     if w0 <= 0.0:
         return 0.0
     a = scratch[0]

@@ -26,10 +26,7 @@ import numpy as np
 from numba import njit, prange
 
 from .cells import neighbour_rows, row_range, rows_within
-from .kernel import wendland_w_unchecked
 from .mdbc import flag_wet_ghosts, share_evenly, solve4, stencil_ghost_sums
-from .simd import FOUR, ONE, TWO, ZERO
-from .single import candidates
 from .state import GX, GY, GZ, ON, RHO, TVX, TVY, TVZ, VX, VY, VZ, X, Y, Z
 
 # DualSPHysics v5.4 JSphCpu_mdbc.cpp InteractionMdbc2CorrectionT2: below this kernel sum sum V W
@@ -67,29 +64,6 @@ def _inf_norm(m):
 
 
 @njit(cache=True, inline="always")
-def _ghost_velocity_sums(gx, gy, gz, fluid, lo, hi, k):
-    """sum V W v over fluid[lo:hi] near the ghost node (gx, gy, gz): the numerator of the Shepard
-    velocity (DualSPHysics v5.4 InteractionMdbc2CorrectionT2, velp1); float32, branch-free."""
-    h = k.h
-    support2 = FOUR * h * h
-    inv_h = ONE / h
-    sx = sy = sz = ZERO
-    span, hi = candidates(lo, hi)
-    for j in span:
-        rx = fluid.x[j] - gx
-        ry = fluid.y[j] - gy
-        rz = fluid.z[j] - gz
-        r2 = rx * rx + ry * ry + rz * rz
-        inside = ONE if (r2 < support2) and (j < hi) else ZERO
-        q = min(math.sqrt(r2) * inv_h, TWO)
-        kw = wendland_w_unchecked(q, k.a_d) * inside * k.mass * fluid.inv_rho[j]
-        sx += kw * fluid.vx[j]
-        sy += kw * fluid.vy[j]
-        sz += kw * fluid.vz[j]
-    return sx, sy, sz
-
-
-@njit(cache=True, inline="always")
 def _mdbc2_excess(s, scratch, h, dp, det_min):
     """rho_g - rho0 at the ghost node from its sums (of e = rho - rho0), DualSPHysics v5.4's mDBC2
     choice: Shepard (>= 0) where sum V W < MDBC2_MIN_KERNEL_SUM; the corrected value where the
@@ -98,7 +72,7 @@ def _mdbc2_excess(s, scratch, h, dp, det_min):
     A in SI units from the h-scaled sums of ``ghost_sums``: A[0, 0] = w0, A[0, k] = h w_k,
     A[k, 0] = g_k / h, A[k, l] = g_kl; right-hand side [wr, gr_k / h].
     """
-    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s
+    (w0, w1, w2, w3, wr, g1, g2, g3, g11, g12, g13, g22, g23, g33, gr1, gr2, gr3) = s[:17]
     shepard = wr / w0
     if w0 < MDBC2_MIN_KERNEL_SUM:
         return max(shepard, 0.0)
@@ -144,18 +118,6 @@ def _switch_off_dry(nb, bs, bmode, wet, rho0):
             _switch_off(bs, i, rho0)
 
 
-@njit(cache=True, inline="always")
-def _stencil_velocity_sums(sx, sy, sz, fluid, fstart, rows, n, k):
-    """``_ghost_velocity_sums`` over the first n stencil rows ``rows`` (float64 across rows)."""
-    vx = vy = vz = 0.0
-    for r in range(n):
-        px, py, pz = _ghost_velocity_sums(sx, sy, sz, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k)
-        vx += np.float64(px)
-        vy += np.float64(py)
-        vz += np.float64(pz)
-    return vx, vy, vz
-
-
 @njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
 def _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravity, gate, gate_acc, slip,
                    work, rows_work, stencils, stored):
@@ -167,15 +129,11 @@ def _ghost_states2(wet, bs, fluid, fstart, g, k, centre, det_min, dp, c0, gravit
         gx, gy, gz = bs[X, i] + ox, bs[Y, i] + oy, bs[Z, i] + oz
         sx, sy, sz = np.float32(gx - centre[0]), np.float32(gy - centre[1]), np.float32(gz - centre[2])
         if stored:
-            rows, n = stencils.rows[i], stencils.counts[i]
-            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k)
-            vx, vy, vz = _stencil_velocity_sums(sx, sy, sz, fluid, fstart, rows, n, k)
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, stencils.rows[i], stencils.counts[i], k, True)
         else:
             rows = rows_work[numba.get_thread_id()]
-            n = neighbour_rows(gx, gy, gz, g, rows)
-            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, n, k)
-            vx, vy, vz = _stencil_velocity_sums(sx, sy, sz, fluid, fstart, rows, n, k)
-        w0 = sums[0]
+            sums = stencil_ghost_sums(sx, sy, sz, fluid, fstart, rows, neighbour_rows(gx, gy, gz, g, rows), k, True)
+        w0, vx, vy, vz = sums[0], sums[17], sums[18], sums[19]
         if w0 <= 0.0:      # no fluid within 2h of the ghost node (DualSPHysics: "unsubmerged")
             _switch_off(bs, i, rho0)
             continue
