@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit, prange
 
 from .cells import neighbour_rows, row_range, rows_within
-from .mdbc import flag_wet_ghosts, share_evenly, solve4, stencil_ghost_sums
+from .mdbc import flag_wet_ghosts, share_evenly, stencil_ghost_sums
 from .state import GX, GY, GZ, ON, RHO, TVX, TVY, TVZ, VX, VY, VZ, X, Y, Z
 
 # DualSPHysics v5.4 JSphCpu_mdbc.cpp InteractionMdbc2CorrectionT2: below this kernel sum sum V W
@@ -39,18 +39,42 @@ NOSLIP, FREESLIP = 0, 1
 
 
 @njit(cache=True)
-def invert4(a, inv, copy):
-    """Inverse of the 4x4 matrix a into inv, a column at a time with ``solve4`` on a copy of a
-    (``copy``: 4x4 scratch); returns det(a), 0 for a singular matrix (inv then unspecified)."""
-    det = 0.0
+def invert4(a, inv, lu):
+    """Inverse of the 4x4 matrix a into inv; returns det(a), 0 for a singular matrix (inv then
+    unspecified).  Gaussian elimination with partial pivoting, as ``mdbc.solve4``, done once on
+    the copy ``lu`` (4x4 scratch) for the four unit right-hand sides together: the operations per
+    column of four calls of ``solve4`` (the same numbers to round-off; the compiled loops may
+    fuse multiply-adds differently), with the matrix eliminated once instead of four times."""
+    lu[:, :] = a
+    for r in range(4):
+        for c in range(4):
+            inv[r, c] = 1.0 if r == c else 0.0
+    det = 1.0
     for col in range(4):
-        copy[:, :] = a
-        column = inv[:, col]
-        column[:] = 0.0
-        column[col] = 1.0
-        det = solve4(copy, column, column)     # (b and the solution may share storage)
-        if det == 0.0:
+        piv = col
+        for r in range(col + 1, 4):
+            if abs(lu[r, col]) > abs(lu[piv, col]):
+                piv = r
+        if lu[piv, col] == 0.0:
             return 0.0
+        if piv != col:
+            det = -det
+            for k in range(4):
+                lu[col, k], lu[piv, k] = lu[piv, k], lu[col, k]
+                inv[col, k], inv[piv, k] = inv[piv, k], inv[col, k]
+        det *= lu[col, col]
+        for r in range(col + 1, 4):
+            factor = lu[r, col] / lu[col, col]
+            for k in range(col, 4):
+                lu[r, k] -= factor * lu[col, k]
+            for c in range(4):
+                inv[r, c] -= factor * inv[col, c]
+    for c in range(4):                  # back-substitution, one column at a time, in place
+        for r in range(3, -1, -1):
+            acc = inv[r, c]
+            for k in range(r + 1, 4):
+                acc -= lu[r, k] * inv[k, c]
+            inv[r, c] = acc / lu[r, r]
     return det
 
 

@@ -6,6 +6,7 @@ import pytest
 from solver import integrator
 from solver.boundary import MDBC
 from solver.case import CaseError, load_case
+from solver.mdbc import solve4
 from solver.mdbc2 import invert4, no_penetration_velocities
 from solver.simulation import Simulation
 from solver.single import PARKED_X, SX
@@ -41,14 +42,24 @@ def _layer(sim, axis: int, value: float, margin: float = 0.02):
     return mask
 
 
-def test_invert4_matches_numpy():
+def test_invert4_matches_numpy_and_four_solves():
+    """The inverse and determinant against numpy, also where rows must be swapped (a permuted
+    diagonally dominant matrix), and bitwise the columns that ``solve4`` gives for the unit
+    right-hand sides to round-off: the one elimination does what four did."""
     rng = np.random.default_rng(5)
-    a = rng.normal(size=(4, 4)) + 3 * np.eye(4)
-    inv = np.zeros((4, 4))
-    det = invert4(a.copy(), inv, np.zeros((4, 4)))
-    np.testing.assert_allclose(inv, np.linalg.inv(a), atol=1e-12)
-    assert det == pytest.approx(np.linalg.det(a), rel=1e-12)
-    assert invert4(np.ones((4, 4)), inv, np.zeros((4, 4))) == 0.0     # singular
+    inv, lu = np.zeros((4, 4)), np.zeros((4, 4))
+    for trial in range(20):
+        a = rng.normal(size=(4, 4)) + 3 * np.eye(4)
+        if trial % 2:
+            a = a[rng.permutation(4)]          # pivoting needed
+        det = invert4(a, inv, lu)
+        np.testing.assert_allclose(inv, np.linalg.inv(a), atol=1e-12)
+        assert det == pytest.approx(np.linalg.det(a), rel=1e-12)
+        for col in range(4):
+            unit, out = np.eye(4)[col].copy(), np.zeros(4)
+            assert solve4(a.copy(), unit, out) == pytest.approx(det, rel=1e-14)
+            np.testing.assert_allclose(inv[:, col], out, rtol=1e-14, atol=1e-15)
+    assert invert4(np.ones((4, 4)), inv, lu) == 0.0     # singular
 
 
 def test_pressure_cloning_gives_the_wall_layer_its_hydrostatic_pressure(noslip):
