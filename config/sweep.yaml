@@ -135,9 +135,9 @@ presets:
       ref_boundary_particles: 2.43e+4
       ref_dt: 3.6e-4             # [s] mean CFL step of the 6 s run at dp 0.047 m (16,646 steps)
       particle_steps_per_s_per_thread: 1.4e+6   # 0-1.5 s window: 2.26e6 particle-steps/s on 2 threads (b2f2fed) / (2 x 0.8)
-      cost_factors:              # 6 s at dp 0.047 m, 2 threads, idle: DBC 164.5 s, mDBC 266.5 s (59bb06f, one after
-        - {match: {bc: mdbc}, factor: 1.62}             # the other); mDBC2 with no-penetration 1.43 x mDBC (bedd01c:
-        - {match: {mdbc_slip: noslip}, factor: 1.43}    # 823.9 s against 577.2 s; not remeasured at 59bb06f)
+      cost_factors:              # 6 s at dp 0.047 m, 2 threads, one after the other (6ac75fd, 2026-12-21): DBC
+        - {match: {bc: mdbc}, factor: 1.67}             # 164.4 s, mDBC 274.4 s, mDBC2 with no-penetration 255.3 s
+        - {match: {mdbc_slip: noslip}, factor: 0.93}    # (0.93 x mDBC: cheaper passes, fewer steps)
 
 # --- where things go (relative to the working directory; {preset} and {case} are filled in)
 results_dir: results/{preset}
