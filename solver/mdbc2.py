@@ -44,7 +44,10 @@ def invert4(a, inv, lu):
     unspecified).  Gaussian elimination with partial pivoting, as ``mdbc.solve4``, done once on
     the copy ``lu`` (4x4 scratch) for the four unit right-hand sides together: the operations per
     column of four calls of ``solve4`` (the same numbers to round-off; the compiled loops may
-    fuse multiply-adds differently), with the matrix eliminated once instead of four times."""
+    fuse multiply-adds differently), with the matrix eliminated once instead of four times.
+    Not shared with ``solve4``: one elimination for 4 x m right-hand sides serving both made
+    plain mDBC's ``solve4`` 1.8 x slower (1.91 against 1.06 ms per 12,839 systems, one thread,
+    in one process), so the one-column solve keeps its own loop."""
     lu[:, :] = a
     for r in range(4):
         for c in range(4):

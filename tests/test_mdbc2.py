@@ -44,8 +44,8 @@ def _layer(sim, axis: int, value: float, margin: float = 0.02):
 
 def test_invert4_matches_numpy_and_four_solves():
     """The inverse and determinant against numpy, also where rows must be swapped (a permuted
-    diagonally dominant matrix), and bitwise the columns that ``solve4`` gives for the unit
-    right-hand sides to round-off: the one elimination does what four did."""
+    diagonally dominant matrix), and against the columns that ``solve4`` gives for the unit
+    right-hand sides, to round-off: the one elimination does what four did."""
     rng = np.random.default_rng(5)
     inv, lu = np.zeros((4, 4)), np.zeros((4, 4))
     for trial in range(20):
