@@ -85,3 +85,31 @@ def test_film_one_particle_deep_reads_dry_and_thicker_ones_their_depth(layers):
     level = float(Simulation(film_case(layers)).sample()["water_level"][0])
     expected = 0.0 if layers == 1 else layers * DP
     assert level == pytest.approx(expected, abs=0.1 * DP), level / DP
+
+
+def floating_sheet_case(layers, kappa):
+    """A sheet `layers` particles deep held 4 dp above the floor of a 0.2 x 0.2 m tank, as DBC
+    carries the thin flow beyond the Capasso gate (README, "What the tables show")."""
+    bottom = 4 * DP
+    case = complete_case({
+        "name": "sheet", "dp": DP, "kappa": kappa, "t_end": 0.01, "output_interval": 0.01,
+        "tank": {"length": 0.2, "width": 0.2, "height": 0.1, "lid": False},
+        "fluid": [{"name": "sheet", "min": [0.0, 0.0, bottom], "max": [0.2, 0.2, bottom + layers * DP]}],
+        "gauges": [{"name": "G", "x": 0.1, "y": 0.1}],
+        "h_swl": layers * DP,
+    })
+    validate_case(case)
+    return case, bottom + layers * DP
+
+
+@pytest.mark.parametrize("kappa", [1.0, 1.2])
+@pytest.mark.parametrize("layers", [1, 3])
+def test_sheet_one_particle_deep_reads_dry_even_clear_of_the_floor(layers, kappa):
+    """With the whole kernel around it, one particle layer still fills less than half of it
+    (0.43 at kappa 1.0, 0.36 at kappa 1.2: h = kappa sqrt(3) dp is more than dp), so the gauge
+    reads 0; three layers fill more than half at their middle, and a sheet over a dry floor reads
+    as its own top (docs/measurements.md, "What the gauge's resolution costs")."""
+    case, top = floating_sheet_case(layers, kappa)
+    level = float(Simulation(case).sample()["water_level"][0])
+    expected = 0.0 if layers == 1 else top
+    assert level == pytest.approx(expected, abs=0.25 * DP), (level, top)
