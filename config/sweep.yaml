@@ -101,9 +101,11 @@ presets:
   # h = 2 dp, c0 = 42.9 m/s, 6 s; all other keys in config/cases/spheric_test2.yaml) and a
   # resolution sweep whose finest dp (0.035 m) takes about an hour on 2 cores; mDBC beside DBC
   # at the reference dp (mDBC needs 3 layers across the 0.161 m box: dp <= 0.053 m), and mDBC2
-  # (no-slip, with its no-penetration correction) there too, and the paper's DBC label (`dbc`: DBC
-  # on the surfaces the water touches at t = 0, mDBC on the dry ones, the box among them; Capasso
-  # et al. 2021, section 4.1). 6 runs.
+  # (no-slip, with its no-penetration correction) there and at 0.035 m (the resolution step of the
+  # treatment that loses no fluid; plain mDBC at 0.035 m needs 28,719 steps against 22,568 and
+  # loses 1.9 % of the fluid, README), and the paper's DBC label (`dbc`: DBC on the surfaces the
+  # water touches at t = 0, mDBC on the dry ones, the box among them; Capasso et al. 2021,
+  # section 4.1). 7 runs.
   # The tables put the reference run's row (data/experimental/spheric_test2/) beside ours.
   spheric2:
     case: spheric_test2
@@ -114,7 +116,7 @@ presets:
       mdbc_no_penetration: [false, true]  # ... which runs with its no-penetration correction
     exclude:
       - {dp: 0.06, bc: mdbc}
-      - {dp: 0.035, bc: mdbc}
+      - {dp: 0.035, bc: mdbc, mdbc_slip: vel0}    # mDBC2 (noslip) does run at 0.035 m
       - {dp: 0.06, bc: dbc}
       - {dp: 0.035, bc: dbc}
       - {bc: dbc_all, mdbc_slip: noslip}           # mDBC settings: DBC runs keep the defaults

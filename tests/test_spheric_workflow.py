@@ -36,14 +36,16 @@ def overlay(tmp_path):
 def test_paper_size_preset_lists_the_reference_run_and_the_sweep(tmp_path):
     proc = snakemake(tmp_path, "-n", "--config", "preset=spheric2")
     out = proc.stdout + proc.stderr
-    assert job_counts(out)["run_point"] == 6
+    assert job_counts(out)["run_point"] == 7
     vel0, mdbc2 = "mdbc_no_penetration~false/mdbc_slip~vel0", "mdbc_no_penetration~true/mdbc_slip~noslip"
     for point in (f"bc~dbc_all/dp~0.047/{vel0}", f"bc~dbc/dp~0.047/{vel0}", f"bc~mdbc/dp~0.047/{vel0}",
-                  f"bc~mdbc/dp~0.047/{mdbc2}",
+                  f"bc~mdbc/dp~0.047/{mdbc2}", f"bc~mdbc/dp~0.035/{mdbc2}",
                   f"bc~dbc_all/dp~0.035/{vel0}", f"bc~dbc_all/dp~0.06/{vel0}"):
         assert f"runs/{point}/run.nc" in out
+    assert f"bc~mdbc/dp~0.035/{vel0}" not in out        # plain mDBC only at the reference dp
     for bc in ("mdbc", "dbc"):
-        assert f"bc~{bc}/dp~0.06" not in out and f"bc~{bc}/dp~0.035" not in out
+        assert f"bc~{bc}/dp~0.06" not in out
+    assert "bc~dbc/dp~0.035" not in out
     assert "bc~dbc_all/dp~0.047/mdbc_no_penetration~true" not in out
     assert "spheric_test2_levels.csv" in out and "spheric_wstar.png" in out
 
