@@ -64,17 +64,19 @@ def test_jet_over_a_dry_floor_reads_its_own_top():
     assert first_surface_crossing(profile, Z, 500.0) == pytest.approx(0.175)
 
 
-def film_case(layers):
-    """A still film `layers` particles deep on the floor of a 0.2 x 0.2 m tank, h = 2 dp."""
+def sheet_case(layers, kappa=2.0 / math.sqrt(3.0), bottom=0.0):
+    """A still sheet `layers` particles deep, its underside `bottom` above the floor of a
+    0.2 x 0.2 m tank (h = 2 dp by default); returns the case and the sheet's top [m]."""
+    top = bottom + layers * DP
     case = complete_case({
-        "name": "film", "dp": DP, "kappa": 2.0 / math.sqrt(3.0), "t_end": 0.01, "output_interval": 0.01,
+        "name": "sheet", "dp": DP, "kappa": kappa, "t_end": 0.01, "output_interval": 0.01,
         "tank": {"length": 0.2, "width": 0.2, "height": 0.1, "lid": False},
-        "fluid": [{"name": "film", "min": [0.0, 0.0, 0.0], "max": [0.2, 0.2, layers * DP]}],
+        "fluid": [{"name": "sheet", "min": [0.0, 0.0, bottom], "max": [0.2, 0.2, top]}],
         "gauges": [{"name": "G", "x": 0.1, "y": 0.1}],
         "h_swl": layers * DP,
     })
     validate_case(case)
-    return case
+    return case, top
 
 
 @pytest.mark.parametrize("layers", [1, 2, 3])
@@ -82,24 +84,9 @@ def test_film_one_particle_deep_reads_dry_and_thicker_ones_their_depth(layers):
     """One layer fills less than half of any sample's kernel (the floor holds half of it at z = 0),
     so it reads 0; from two layers the free surface cuts the kernel in half, so the level is the
     depth (docs/measurements.md, "What the gauge's resolution costs")."""
-    level = float(Simulation(film_case(layers)).sample()["water_level"][0])
+    level = float(Simulation(sheet_case(layers)[0]).sample()["water_level"][0])
     expected = 0.0 if layers == 1 else layers * DP
     assert level == pytest.approx(expected, abs=0.1 * DP), level / DP
-
-
-def floating_sheet_case(layers, kappa):
-    """A sheet `layers` particles deep held 4 dp above the floor of a 0.2 x 0.2 m tank, as DBC
-    carries the thin flow beyond the Capasso gate (README, "What the tables show")."""
-    bottom = 4 * DP
-    case = complete_case({
-        "name": "sheet", "dp": DP, "kappa": kappa, "t_end": 0.01, "output_interval": 0.01,
-        "tank": {"length": 0.2, "width": 0.2, "height": 0.1, "lid": False},
-        "fluid": [{"name": "sheet", "min": [0.0, 0.0, bottom], "max": [0.2, 0.2, bottom + layers * DP]}],
-        "gauges": [{"name": "G", "x": 0.1, "y": 0.1}],
-        "h_swl": layers * DP,
-    })
-    validate_case(case)
-    return case, bottom + layers * DP
 
 
 @pytest.mark.parametrize("kappa", [1.0, 1.2])
@@ -108,8 +95,10 @@ def test_sheet_one_particle_deep_reads_dry_even_clear_of_the_floor(layers, kappa
     """With the whole kernel around it, one particle layer still fills less than half of it
     (0.43 at kappa 1.0, 0.36 at kappa 1.2: h = kappa sqrt(3) dp is more than dp), so the gauge
     reads 0; three layers fill more than half at their middle, and a sheet over a dry floor reads
-    as its own top (docs/measurements.md, "What the gauge's resolution costs")."""
-    case, top = floating_sheet_case(layers, kappa)
+    as its own top (docs/measurements.md, "What the gauge's resolution costs"). The sheet is
+    held 4 dp above the floor, as DBC carries the thin flow beyond the Capasso gate (README,
+    "What the tables show")."""
+    case, top = sheet_case(layers, kappa, bottom=4 * DP)
     level = float(Simulation(case).sample()["water_level"][0])
     expected = 0.0 if layers == 1 else top
     assert level == pytest.approx(expected, abs=0.25 * DP), (level, top)
