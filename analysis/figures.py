@@ -25,7 +25,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from ._atomic import atomic_savefig
-from .metrics import local_error, to_common_time_base
+from .metrics import centred_mean, local_error, to_common_time_base
 from .reference import preload, resolve_reference
 from .runs import as_dataarray, iter_runs, matches, run_axes, run_label
 
@@ -147,14 +147,24 @@ READINGS = {
 }
 
 
+def _as_drawn(series, width):
+    """A 1-D time series as a figure draws it: itself, or its centred moving mean of ``width`` [s]."""
+    if not width:
+        return series
+    t = series[_tdim(series)].values
+    return series.copy(data=centred_mean(t, series.values, width))
+
+
 def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, window=None,
-                    rho=RHO0, g=GRAVITY, variable="pressure") -> Figure:
+                    rho=RHO0, g=GRAVITY, variable="pressure", mean_width=None) -> Figure:
     """Probe pressures vs time for several runs (paper Fig 11), one panel per probe.
 
     ``variable``: the reading drawn, ``pressure`` (fluid) or ``wall_pressure`` (wall); a caption
     line says which. ``obs``: measured Dataset/DataArray with ``pressure`` (drawn in black) or
     None. With ``h_still`` [m] a dashed line marks the hydrostatic stillness pressure
-    rho g (h_still - z) (0 where z > h_still), z = ``probe_z``.
+    rho g (h_still - z) (0 where z > h_still), z = ``probe_z``. With ``mean_width`` [s] every
+    series, measured and simulated, is drawn as its centred moving mean (as the metrics compare
+    them with ``analysis.pressure_mean``), and the caption says so.
     """
     if variable not in READINGS:
         raise ValueError(f"variable={variable!r} is not a probe reading: use one of "
@@ -169,11 +179,11 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     run_list = _runs(da, runs)
     for ax, name in zip(axes, names):
         if ref is not None and name in [str(p) for p in ref["probe"].values]:
-            r = ref.sel(probe=name)
+            r = _as_drawn(ref.sel(probe=name), mean_width)
             ax.plot(r[_tdim(r)], r, color="k", lw=0.8, label="measured",
                     zorder=REFERENCE_ZORDER)
         for params, run in run_list:
-            s = run.sel(probe=name)
+            s = _as_drawn(run.sel(probe=name), mean_width)
             ax.plot(s["time"], s, lw=0.9, label=run_label(params))
         if h_still is not None:
             if "probe_z" not in da.coords:
@@ -189,7 +199,9 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     for ax in axes[max(len(names) - ncol, 0):len(names)]:
         ax.set_xlabel("time [s]")
     _figure_legend(fig, axes[0])
-    add_caption(fig, READINGS[variable])
+    averaged = (f" Every series is drawn as its centred {mean_width:g} s moving mean "
+                "(analysis.pressure_mean), as the metrics compare them." if mean_width else "")
+    add_caption(fig, READINGS[variable] + averaged)
     return fig
 
 

@@ -170,6 +170,40 @@ def _interp_nan_aware(t_new: np.ndarray, t: np.ndarray, y: np.ndarray) -> np.nda
     return out
 
 
+def centred_mean(t, y, width: float) -> np.ndarray:
+    """Centred moving mean of ``y(t)`` over a window of ``width`` seconds (a box filter).
+
+    Each sample becomes the mean of the finite samples with ``|t_k - t_i| <= width / 2``. A
+    sample whose window reaches past either end of the series is NaN (no extrapolation), and so
+    is one whose window holds a NaN. ``width`` of None or 0 returns ``y`` as floats. Used to
+    compare pressures without the acoustic ringing of a weakly compressible fluid
+    (docs/metrics.md, section 1): the same filter goes on both series.
+    """
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    if t.shape != y.shape or t.ndim != 1:
+        raise ValueError("t and y must be 1-D of equal length")
+    if not width:
+        return y.copy()
+    if not width > 0:
+        raise ValueError(f"width must be positive, got {width!r}")
+    half = 0.5 * float(width)
+    lo = np.searchsorted(t, t - half * (1 + 1e-9), side="left")
+    hi = np.searchsorted(t, t + half * (1 + 1e-9), side="right")
+    finite = np.isfinite(y)
+    sums = np.concatenate([[0.0], np.cumsum(np.where(finite, y, 0.0))])
+    counts = np.concatenate([[0], np.cumsum(finite)])
+    n = hi - lo
+    out = (sums[hi] - sums[lo]) / np.maximum(n, 1)
+    whole = (t - half >= t[0] - 1e-12) & (t + half <= t[-1] + 1e-12) & (counts[hi] - counts[lo] == n)
+    out[~whole] = np.nan
+    return out
+
+
+def mean_text(width) -> str:
+    """The caption clause that says a comparison used :func:`centred_mean` ("" when it did not)."""
+    return f"; pressures compared after a centred {width:g} s moving mean on both series" if width else ""
+
+
 def to_common_time_base(t_sim, sim, t_obs, obs, window=None):
     """Interpolate the simulation onto the measurement times inside ``window`` (paper section 5).
 
@@ -213,7 +247,7 @@ def _station_dim(da) -> str:
     return dims[0]
 
 
-def compare(sim_da, obs_da, window=None, arrival_threshold="auto") -> pd.DataFrame:
+def compare(sim_da, obs_da, window=None, arrival_threshold="auto", mean_width=None) -> pd.DataFrame:
     """All metrics per station for one run: a tidy DataFrame with one row per gauge/probe.
 
     ``sim_da`` and ``obs_da`` are DataArrays (time, gauge) or (time, probe); the stations of
@@ -222,6 +256,8 @@ def compare(sim_da, obs_da, window=None, arrival_threshold="auto") -> pd.DataFra
     ``arrival_threshold``: ``"auto"`` = 0.01 m for series in m and no arrival times otherwise,
     a number, or ``None``. Columns: station, n, t0, t1, w_star, willmott_d_1981, pearson_r,
     r_star_printed, rmse, peak_sim, peak_obs, peak_time_error, arrival_sim, arrival_obs, arrival_error.
+    ``mean_width`` [s]: both series are first replaced by their :func:`centred_mean` over that
+    width, each on its own time base (None or 0: compared as sampled).
     """
     sdim = _station_dim(sim_da)
     odim = _station_dim(obs_da)
@@ -239,8 +275,9 @@ def compare(sim_da, obs_da, window=None, arrival_threshold="auto") -> pd.DataFra
         if name in obs_names:
             s = sim_da.isel({sdim: [str(v) for v in sim_da[sdim].values].index(name)})
             o = obs_da.isel({odim: obs_names.index(name)})
-            t, si, oi = to_common_time_base(s[ts_dim].values, s.values, o[to_dim].values,
-                                            o.values, window)
+            s_t, o_t = s[ts_dim].values, o[to_dim].values
+            t, si, oi = to_common_time_base(s_t, centred_mean(s_t, s.values, mean_width), o_t,
+                                            centred_mean(o_t, o.values, mean_width), window)
             ok = np.isfinite(si) & np.isfinite(oi)
             row.update(n=int(ok.sum()), t0=float(t[0]) if t.size else np.nan,
                        t1=float(t[-1]) if t.size else np.nan,

@@ -24,7 +24,7 @@ import xarray as xr
 import yaml
 
 from . import experimental
-from .metrics import compare
+from .metrics import compare, mean_text
 from .runs import as_dataarray, iter_runs, run_axes, run_label
 from .tableformat import Table
 
@@ -118,14 +118,18 @@ def levels_table(levels, diagnostics=None, obs=None, window=None, reference=None
 
 
 def pressures_table(pressures, obs=None, window=None, reference=None, data_dir=None,
-                    name: str = "spheric_test2_pressures") -> Table:
-    """Pressures P1-P8 of every run (W*, r, simulated / measured peak) and the reference's W*."""
+                    name: str = "spheric_test2_pressures", pressure_mean=None) -> Table:
+    """Pressures P1-P8 of every run (W*, r, simulated / measured peak) and the reference's W*.
+
+    ``pressure_mean`` [s]: compare after a centred moving mean of that width on both series
+    (analysis.metrics.centred_mean); None: as sampled. The caption says which.
+    """
     da = as_dataarray(pressures, "pressure")
     obs = _measured(obs, data_dir)
     obs_da = as_dataarray(obs, "pressure")
     rows = []
     for params, run in iter_runs(da):
-        df = compare(run, obs_da, window).set_index("station")
+        df = compare(run, obs_da, window, mean_width=pressure_mean).set_index("station")
         row = {"run": run_label(params), **params}
         for p in PROBES:
             have = p in df.index
@@ -142,8 +146,8 @@ def pressures_table(pressures, obs=None, window=None, reference=None, data_dir=N
         rows.append(row)
     frame = pd.DataFrame(rows, columns=_columns(rows, run_axes(da)))
     caption = (f"SPHERIC Test 2 pressures on the box against the measurements, "
-               f"{_window_text(window)}. {METRIC_NOTE}. Peak ratio = simulated / measured "
-               "maximum. n/a: the run reads no pressure there, or the value is not reported.")
+               f"{_window_text(window)}{mean_text(pressure_mean)}. {METRIC_NOTE}. Peak ratio = simulated / "
+               "measured maximum. n/a: the run reads no pressure there, or the value is not reported.")
     return Table(name, caption, frame, _reference_notes(ref))
 
 

@@ -22,7 +22,7 @@ import pandas as pd
 import xarray as xr
 
 from . import experimental
-from .metrics import compare
+from .metrics import compare, mean_text
 from .reference import preload, resolve_reference
 from .runs import (as_dataarray, iter_runs, run_axes, run_label, select_runs,
                    unconstrained_keys)
@@ -214,7 +214,7 @@ _SUMMARY_MAP = {"n": "n", "t0": "t0 [s]", "t1": "t1 [s]", "w_star": "W*",
 
 def spheric_summary(levels=None, pressures=None, obs=None, window=None,
                     extra_rows: Iterable[Mapping[str, Any]] = (), data_dir=None,
-                    name: str = "spheric_test2_summary") -> Table:
+                    name: str = "spheric_test2_summary", pressure_mean=None) -> Table:
     """SPHERIC Test 2 summary: one row per run and station over H1-H4 and P1-P8.
 
     ``levels``/``pressures``: combined datasets (or DataArrays / paths) with
@@ -223,6 +223,8 @@ def spheric_summary(levels=None, pressures=None, obs=None, window=None,
     exceedance of 0.01 m) are given for gauges only. ``extra_rows``: reference rows appended
     as given, e.g. ``{"run": "DualSPHysics (ref.)", "quantity": "water_level", "station": "H2",
     "W*": 0.95}``; keys must be among :data:`SUMMARY_COLUMNS` or run-axis names.
+    ``pressure_mean`` [s]: the pressures (not the levels) are compared after a centred moving
+    mean of that width on both series (analysis.metrics.centred_mean).
     """
     if obs is None or isinstance(obs, str):
         obs = experimental.load_case(obs or "spheric_test2", data_dir)
@@ -237,7 +239,8 @@ def spheric_summary(levels=None, pressures=None, obs=None, window=None,
             if not np.isfinite(run.values).any():
                 notes.append(f"{var}: run {run_label(params)} is missing from the results")
                 continue
-            for rec in compare(run, obs_da, window).to_dict("records"):
+            width = pressure_mean if var == "pressure" else None
+            for rec in compare(run, obs_da, window, mean_width=width).to_dict("records"):
                 row = {"run": run_label(params), **params, "quantity": var,
                        "station": rec["station"], "units": _units(run), "status": "ok"}
                 row.update({new: rec[old] for old, new in _SUMMARY_MAP.items()})
@@ -252,5 +255,6 @@ def spheric_summary(levels=None, pressures=None, obs=None, window=None,
     frame = pd.DataFrame(rows, columns=cols)
     caption = _caption("SPHERIC Test 2 summary over H1-H4 and P1-P8",
                        "the SPHERIC Test 2 measurements (Kleefsman et al. 2005)", window,
-                       " Arrival = first time the level exceeds 0.01 m. RMSE in the row's units.")
+                       " Arrival = first time the level exceeds 0.01 m. RMSE in the row's units."
+                       + (f" Pressures{mean_text(pressure_mean)[len('; pressures'):]}." if pressure_mean else ""))
     return Table(name, caption, frame, list(dict.fromkeys(notes)))

@@ -157,6 +157,9 @@ snapshots:
 
 analysis:
   window: null             # [t0, t1] in s for the metrics; null = overlap of run and reference
+  pressure_mean: null      # [s] centred moving mean on both pressure series before their metrics
+                           # (e.g. 0.03 hides the ~46 Hz acoustic ringing of SPHERIC2 under mDBC2,
+                           # README); null = compared as sampled
   heatmap_axes: null       # [x, y] axes of the W* heat map; null = resolution axis, kappa, ...
   h_still: null            # [m] hydrostatic reference line in the pressure figure (null: none)
   reference: null          # without measured data: axis values of the run to compare with, e.g.

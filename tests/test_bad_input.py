@@ -182,7 +182,8 @@ def snakemake_dry(tmp_path, overlay):
     ({"axes": {"kappa": [1.0, 1.0]}}, ["axes.kappa", "non-unique"]),
     ({"axes": {"kappa": [1.0, -1.2], "n_p": [0.5], "bc": None}, "exclude": []},   # check_case_values is on by default
      ["grid point kappa~-1.2/n_p~0.5", "kappa=-1.2: must be > 0.0", "1 of 2 grid points"]),
-], ids=["empty-axis", "negative-n_p", "duplicate-values", "value-rejected-by-solver"])
+    ({"analysis": {"pressure_mean": -0.01}}, ["analysis.pressure_mean: -0.01 is less than the minimum of 0"]),
+], ids=["empty-axis", "negative-n_p", "duplicate-values", "value-rejected-by-solver", "negative-pressure-mean"])
 def test_bad_sweep_config_stops_the_dry_run(tmp_path, overlay, words):
     code, text = snakemake_dry(tmp_path, overlay)
     assert code != 0, text

@@ -164,6 +164,27 @@ def test_pressure_figure_draws_the_reading_asked_for_and_names_it(make_levels):
         figures.pressure_figure(both, variable="force")
 
 
+def test_pressure_figure_draws_the_averaged_series_when_the_metrics_use_them(make_levels):
+    """With mean_width the figure shows what the metrics compare: the centred moving mean of each
+    series (a straight line through a box mean stays the line; the ends, where the box would reach
+    past the data, are NaN), and the caption says so."""
+    da = sweep_of(make_levels, "pressure", "probe", ("A",), "Pa")
+    t = da["time"].values
+    line = xr.full_like(da, 0.0) + xr.DataArray(100.0 + 50.0 * t, dims="time", coords={"time": t})
+    line = line.transpose(*da.dims)
+    ringing = line + 400.0 * np.cos(np.pi * np.arange(t.size))[:, None]   # +-400 Pa every other sample
+    step = float(t[1] - t[0])
+    fig = figures.pressure_figure(ringing, mean_width=step * 2.0)     # 3 samples: (+1 -1 +1) / 3
+    drawn = fig.axes[0].get_lines()[0].get_ydata()
+    want = line.isel({d: 0 for d in da.dims if d not in ("time", "probe")}).sel(probe="A").values
+    assert np.isnan(drawn[0]) and np.isnan(drawn[-1])
+    np.testing.assert_allclose(np.abs(drawn[1:-1] - want[1:-1]), 400.0 / 3.0, rtol=1e-9)
+    assert f"{step * 2.0:g} s moving mean" in " ".join(x.get_text() for x in fig.texts)
+    raw = figures.pressure_figure(ringing).axes[0].get_lines()[0].get_ydata()
+    np.testing.assert_allclose(np.abs(raw - want), 400.0, rtol=1e-9)
+    assert "moving mean" not in " ".join(x.get_text() for x in figures.pressure_figure(ringing).texts)
+
+
 def test_force_figure_components(make_levels, tmp_path):
     da = sweep_of(make_levels, "force", "component", ("x", "y", "z"), "N")
     fig = figures.force_figure(da)

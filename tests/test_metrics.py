@@ -148,3 +148,51 @@ def test_compare_gives_one_row_per_station():
     assert df.at["G1", "arrival_obs"] == pytest.approx(t[np.argmax(base > 0.01)])
     assert df.at["G2", "arrival_error"] < 0  # the offset series crosses 0.01 m at once
     assert math.isnan(df.at["G9", "w_star"])  # no such gauge in the observation
+
+
+def test_centred_mean_keeps_a_line_and_removes_one_period_of_a_sine():
+    """A box mean keeps a straight line exactly and takes out a sine whose period its samples
+    span exactly (21 samples 1 ms apart, one period of 0.021 s: their sines sum to 0); where the
+    box would reach past either end of the series, or over a NaN, the mean is NaN."""
+    t = np.arange(0.0, 1.0 + 1e-9, 0.001)
+    line = 3.0 + 2.0 * t
+    ringing = 500.0 * np.sin(2 * np.pi * t / 0.021)
+    out = m.centred_mean(t, line + ringing, 0.020)            # |t_k - t_i| <= 0.010 s: 21 samples
+    inner = np.isfinite(out)
+    assert not inner[:10].any() and not inner[-10:].any() and inner[10:-10].all()
+    np.testing.assert_allclose(out[inner], line[inner], rtol=0, atol=1e-9)
+    assert np.max(np.abs(m.centred_mean(t, line + ringing, 0.010)[inner] - line[inner])) > 100.0
+    with_nan = line.copy()
+    with_nan[500] = np.nan
+    smoothed = m.centred_mean(t, with_nan, 0.004)
+    assert np.isnan(smoothed[498:503]).all() and np.isfinite(smoothed[[497, 503]]).all()
+    np.testing.assert_array_equal(m.centred_mean(t, line, None), line)
+    with pytest.raises(ValueError, match="width"):
+        m.centred_mean(t, line, -0.01)
+
+
+def test_compare_with_a_mean_width_sees_through_acoustic_ringing():
+    """A run that is the measurement plus a 45 Hz ringing (like the artificial sound waves of a
+    weakly compressible fluid) scores low as sampled and close to 1 after a 0.02 s mean on both
+    series: the run's box (11 samples 2 ms apart) spans one 0.022 s period."""
+    t_obs = np.arange(0.0, 2.0, 0.001)
+    t_sim = np.arange(0.0, 2.0 + 1e-9, 0.002)
+
+    def slow(t):
+        s = np.clip(t - 0.4, 0.0, None)
+        return 3000.0 * (1.0 - np.exp(-s / 0.05)) * np.exp(-s)
+
+    def ring(t):
+        return np.where(t > 0.4, 4000.0 * np.sin(2 * np.pi * (t - 0.4) / 0.022), 0.0)
+
+    obs = xr.DataArray(slow(t_obs)[:, None], dims=("time", "probe"),
+                       coords={"time": t_obs, "probe": ["P1"]}, attrs={"units": "Pa"})
+    sim = xr.DataArray((slow(t_sim) + ring(t_sim))[:, None], dims=("time", "probe"),
+                       coords={"time": t_sim, "probe": ["P1"]}, attrs={"units": "Pa"})
+    raw = m.compare(sim, obs).set_index("station").loc["P1"]
+    mean = m.compare(sim, obs, mean_width=0.02).set_index("station").loc["P1"]
+    assert raw["w_star"] < 0.6 and raw["pearson_r"] < 0.6
+    assert mean["w_star"] > 0.95 and mean["pearson_r"] > 0.98
+    assert mean["peak_sim"] / mean["peak_obs"] == pytest.approx(1.0, abs=0.05)
+    assert raw["peak_sim"] / raw["peak_obs"] > 2.0
+    assert raw["n"] - mean["n"] >= 19    # within 0.01 s of either end the box reaches past the data

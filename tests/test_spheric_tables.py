@@ -111,6 +111,24 @@ def test_pressure_peak_ratio_and_scores(tables):
     assert row(pr, "dp=30 mm")["P4 W*"] < 0.95
 
 
+def test_pressure_mean_takes_out_a_ringing_the_caption_names():
+    """The exact run plus a 33 Hz ringing (period 0.03 s, 3 of its 10 ms samples; their sines sum
+    to 0) loses W* as sampled and gets it back with analysis.pressure_mean = 0.02 s, which the
+    caption states; the levels table is not averaged."""
+    _, pressures, _ = runs()
+    t = pressures.time.values
+    ringing = 500.0 * np.sin(2 * np.pi * t / 0.03)
+    noisy = pressures.copy(deep=True)
+    noisy["pressure"][0] += ringing[:, None]
+    obs = measured()
+    raw = spheric.pressures_table(noisy, obs=obs)
+    mean = spheric.pressures_table(noisy, obs=obs, pressure_mean=0.02)
+    assert row(raw.frame, "dp=47 mm")["P4 W*"] < 0.7
+    assert row(mean.frame, "dp=47 mm")["P4 W*"] > 0.97
+    assert row(mean.frame, "dp=47 mm")["P4 peak ratio"] == pytest.approx(1.0, abs=0.05)
+    assert "centred 0.02 s moving mean" in mean.caption and "moving mean" not in raw.caption
+
+
 def test_no_reference_row_when_disabled():
     levels, _, diag = runs()
     tab = spheric.levels_table(levels, diag, obs=measured(), reference=False)

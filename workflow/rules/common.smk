@@ -302,6 +302,7 @@ def analysis_params():
         "data_dir": experimental_data_dir(),
         "required": bool(EXPERIMENTAL.get("required", False)),
         "window": ANALYSIS.get("window"),
+        "pressure_mean": ANALYSIS.get("pressure_mean"),
         "h_still": ANALYSIS.get("h_still"),
         "heatmap_axes": HEATMAP_AXES,
         "reference": REFERENCE,

@@ -30,6 +30,11 @@ def reference_or_none(params: dict):
     return params.get("reference") or None
 
 
+def pressure_mean_or_none(params: dict):
+    """analysis.pressure_mean [s] (width of the moving mean on both pressure series), or None."""
+    return params.get("pressure_mean") or None
+
+
 def window_or_none(params: dict):
     w = params.get("window")
     return tuple(w) if w else None

@@ -13,7 +13,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import data_dir_or_none, reference_or_none, setup_logging, window_or_none  # noqa: E402
+from _common import (data_dir_or_none, pressure_mean_or_none, reference_or_none, setup_logging,  # noqa: E402
+                     window_or_none)
 
 
 def main(smk) -> None:
@@ -51,7 +52,8 @@ def _level_pressure_force(smk, F, obs, window, data_dir, log) -> None:
     p_obs = obs if "pressure" in getattr(obs, "data_vars", {}) else None
     for variable, path in (("pressure", out.pressure), ("wall_pressure", out.pressure_wall)):
         paths.append(F.save_pressure_figure(smk.input.pressures, path, obs=p_obs, variable=variable,
-                                            h_still=p.get("h_still"), window=window))
+                                            h_still=p.get("h_still"), window=window,
+                                            mean_width=pressure_mean_or_none(p)))
     paths.append(F.save_force_figure(smk.input.forces, out.force, window=window))
     log.info("wrote %s", ", ".join(str(x) for x in paths))
 

@@ -3,7 +3,9 @@
 Thin call into ``analysis``: every run of the combined levels and pressures (both probe readings) is compared with
 the reference that ``analysis.reference.resolve_reference`` picks (the case's measured data when
 present, else the sweep's finest run), with ``analysis.metrics.compare``. One CSV row per run,
-quantity and station; the ``reference`` column says what each run was compared with.
+quantity and station; the ``reference`` column says what each run was compared with. With
+``analysis.pressure_mean`` the pressures (not the levels) are compared after a centred moving mean
+of that width on both series; the ``mean_width_s`` column records it.
 """
 
 
@@ -13,7 +15,8 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import data_dir_or_none, reference_or_none, setup_logging, window_or_none  # noqa: E402
+from _common import (data_dir_or_none, pressure_mean_or_none, reference_or_none, setup_logging,  # noqa: E402
+                     window_or_none)
 
 
 # (input, variable): the fluid and the wall reading of the probes are both compared with the
@@ -50,6 +53,7 @@ def main(smk) -> None:
 
     p = smk.params.analysis
     case, data_dir, window = p["case"], data_dir_or_none(p), window_or_none(p)
+    pressure_mean = pressure_mean_or_none(p)
     have = experimental.has_case_data(case, data_dir)
     if p["required"] and not have:
         # load_case raises with the missing file's name and where to get it
@@ -70,11 +74,12 @@ def main(smk) -> None:
         for note in notes:
             log.info("%s: %s", var, note)
         for params, run in iter_runs(da):
-            frame = compare(run, ref, window)
+            frame = compare(run, ref, window, mean_width=None if var == "water_level" else pressure_mean)
             for rec in frame.to_dict("records"):
                 rows.append(
                     {"run": run_label(params), **params, "quantity": var, **rec,
-                     "reference": ref_desc}
+                     "reference": ref_desc,
+                     "mean_width_s": (pressure_mean or 0.0) if var != "water_level" else 0.0}
                 )
     frame = pd.DataFrame(rows)
     atomic_write_text(smk.output.csv, frame.to_csv(index=False, float_format="%.6g"))

@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import data_dir_or_none, reference_or_none, setup_logging, window_or_none  # noqa: E402
+from _common import (data_dir_or_none, pressure_mean_or_none, reference_or_none, setup_logging,  # noqa: E402
+                     window_or_none)
 
 
 def to_html(table) -> str:
@@ -27,7 +28,7 @@ def to_html(table) -> str:
     )
 
 
-def spheric_tables(inputs, case, window, data_dir, required, log) -> dict:
+def spheric_tables(inputs, case, window, data_dir, required, log, pressure_mean=None) -> dict:
     """The SPHERIC Test 2 validation tables (analysis.spheric) and the per-station summary.
 
     Without the measurements (and ``experimental.required`` false) each table is written empty,
@@ -48,8 +49,9 @@ def spheric_tables(inputs, case, window, data_dir, required, log) -> dict:
     obs = experimental.load_case(case, data_dir)
     return {
         names[0]: spheric.levels_table(inputs.levels, inputs.diagnostics, obs=obs, window=window),
-        names[1]: spheric.pressures_table(inputs.pressures, obs=obs, window=window),
-        names[2]: T.spheric_summary(inputs.levels, inputs.pressures, obs=obs, window=window),
+        names[1]: spheric.pressures_table(inputs.pressures, obs=obs, window=window, pressure_mean=pressure_mean),
+        names[2]: T.spheric_summary(inputs.levels, inputs.pressures, obs=obs, window=window,
+                                    pressure_mean=pressure_mean),
     }
 
 
@@ -68,7 +70,8 @@ def main(smk) -> None:
             table.notes.append(f"every run: {shared}")
     spheric = [n for n in p["tables"] if n.startswith("spheric_test2_")]
     if spheric:
-        tables.update(spheric_tables(smk.input, case, window, data_dir, p["required"], log))
+        tables.update(spheric_tables(smk.input, case, window, data_dir, p["required"], log,
+                                     pressure_mean_or_none(p)))
     missing = set(p["tables"]) - set(tables)
     if missing:
         raise RuntimeError(f"analysis.tables produced no {sorted(missing)}")
