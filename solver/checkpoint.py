@@ -45,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
+from . import __version__, probe_mean
 from .case import whole_multiple
 from .defaults import CHECKPOINT_KEEP, RESUME_EXTEND_KEYS, RESUME_FREE_KEYS
 from .write_errors import WriteError
@@ -54,7 +54,7 @@ FORMAT = 2      # 2: the boundary state has the mDBC2 rows (state.TVX .. state.O
 _NAME = re.compile(r"^ckpt-(\d{10})\.json$")
 SCALARS = ("nf", "t", "steps", "dt", "dt_cfl", "excluded", "excluded_domain", "excluded_density",
            "wall_time", "restarts")
-ARRAYS = ("fs", "bs", "bi", "fid")
+ARRAYS = ("fs", "bs", "bi", "fid", "probe_mean_state")   # the last: probe_mean.py's running sums
 
 
 class CheckpointError(RuntimeError):
@@ -345,9 +345,19 @@ def extension_problems(meta: dict[str, Any], case: dict[str, Any]) -> list[str]:
     return problems
 
 
-def _thin_samples(samples: dict[str, list], every: int) -> dict[str, list]:
-    """Every ``every``-th sample (times 0, k dt, 2 k dt, ...), for an output_interval k x the old."""
-    return {key: values[::every] for key, values in samples.items()} if every > 1 else samples
+def _thin_samples(samples: dict[str, list], every: int, averaged: tuple[str, ...] = ()) -> dict[str, list]:
+    """Every ``every``-th sample (times 0, k dt, 2 k dt, ...), for an output_interval k x the old.
+
+    The series in ``averaged`` are interval means (probe_sampling: interval_mean): each new sample
+    is the time-weighted mean of the old ones in its interval (probe_mean.thin_means).
+    """
+    if every <= 1:
+        return samples
+    out = {key: values[::every] for key, values in samples.items()}
+    for key in averaged:
+        if key in samples:
+            out[key] = list(probe_mean.thin_means(samples["time"], samples[key], every))
+    return out
 
 
 def restore(sim, found: Found) -> None:
@@ -365,7 +375,8 @@ def restore(sim, found: Found) -> None:
         scalars = {name: data[f"scalar_{name}"].item() for name in SCALARS}
         samples = {key[len("sample_"):]: list(data[key]) for key in data.files if key.startswith("sample_")}
     old_interval = found.meta.get("case", {}).get("output_interval", sim.case["output_interval"])
-    samples = _thin_samples(samples, whole_multiple(sim.case["output_interval"], old_interval) or 1)
+    averaged = probe_mean.AVERAGED if sim.case["probe_sampling"] == probe_mean.INTERVAL_MEAN else ()
+    samples = _thin_samples(samples, whole_multiple(sim.case["output_interval"], old_interval) or 1, averaged)
     sim.nf = int(scalars["nf"])
     sim.t = float(scalars["t"])
     sim.steps = int(scalars["steps"])

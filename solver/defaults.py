@@ -117,6 +117,10 @@ PARAMETERS: dict[str, Parameter] = {
                                    maximum=1.0),
     "probe_offset": Parameter(1.0, float, "pressure probes sit this many h in front of their face, along its "
                               "outward normal [-]", minimum=0.0, maximum=4.0),
+    "probe_sampling": Parameter("instant", str, "what a probe sample is: instant (the reading at the output time, "
+                                "as [DSPH] MeasureTool) or interval_mean (the time mean of the reading over the "
+                                "output interval that ends there, from every time step; solver/probe_mean.py)",
+                                choices=("instant", "interval_mean")),
     "threads": Parameter(0, int, "numba threads; 0 = all cores", minimum=0),
     # --- reliability: guards that stop a run (exit code 3) and checkpoints (solver/checkpoint.py)
     "max_excluded_fraction": Parameter(0.05, float, "the run stops when more than this fraction of the initial "

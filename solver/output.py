@@ -17,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from .defaults import PARAMETERS
+from .probe_mean import AVERAGED, INTERVAL_MEAN
 from .write_errors import WriteError
 
 VARIABLES = {
@@ -77,6 +78,11 @@ def build_dataset(samples: dict[str, list], sensors, attrs: dict[str, Any]) -> x
         if len(dims) == 2:   # (an empty list, before the first sample, gives shape (0, inner))
             values = values.reshape(len(values), inner[dims[1]])
         data_vars[name] = xr.Variable(dims, values, {"units": units, "long_name": long_name})
+    if attrs.get("probe_sampling") == INTERVAL_MEAN:    # CF cell_methods: each sample is a time mean
+        for name in AVERAGED:
+            data_vars[name].attrs["cell_methods"] = (
+                "time: mean (comment: over the output interval that ends at each sample, from the reading at "
+                "every time step; the first sample is the reading at t = 0)")
     coords = {
         "time": ("time", np.asarray(samples.get("time", []), float), {"units": "s", "long_name": "simulated time"}),
         "gauge": ("gauge", np.array(sensors.gauge_names, dtype=object), {"long_name": "water-level gauge name"}),

@@ -9,7 +9,7 @@ from typing import Any, Callable
 import numba
 import numpy as np
 
-from . import cells, eos, guards, integrator, measure
+from . import cells, eos, guards, integrator, measure, probe_mean
 from .boundary import MDBC
 from .defaults import ETA2_FACTOR
 from .derived import Derived, derive
@@ -51,6 +51,9 @@ class Simulation:
         self._init_particles()
         self._init_constants()
         self.sensors = place_sensors(case, self.d.h, self.parts.solids)
+        # probe_sampling: interval_mean: the running time integrals of the probe readings (probe_mean.py)
+        self.averaging = case["probe_sampling"] == probe_mean.INTERVAL_MEAN and len(self.sensors.probe_names) > 0
+        self.probe_mean_state = probe_mean.empty_state(len(probe_mean.AVERAGED) * len(self.sensors.probe_names))
         self.t = 0.0
         self.steps = 0
         self.dt = 0.0        # last step taken [s]
@@ -259,6 +262,10 @@ class Simulation:
         rho0 = self.case["rho0"]
         self._sort()
         self._rates()
+        if self.averaging and probe_mean.needs(self.probe_mean_state, self.t):
+            t0 = time.perf_counter()
+            probe_mean.add(self.probe_mean_state, self.t, np.concatenate(self._probe_readings()))
+            self._clock("sampling", t0)
         t0 = time.perf_counter()
         self.dt_cfl = self._time_step()
         dt = min(self.dt_cfl, dt_limit)
@@ -298,16 +305,25 @@ class Simulation:
         sm, sv, spv = self._kernel_sums(points)
         levels = measure.free_surface_levels(sm[: ng * nz].reshape(ng, nz), s.gauge_z,
                                              c["gauge_mass_limit"] * c["rho0"])
-        pressure = measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], c["probe_min_shepard"])
-        wall_pressure = self._wall_pressures()
+        probes = (measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], c["probe_min_shepard"]),
+                  sv[ng * nz:], self._wall_pressures())
+        if self.averaging:   # the means over the interval that ends here (probe_mean.py)
+            probes = np.split(probe_mean.close(self.probe_mean_state, self.t, np.concatenate(probes)), len(probes))
+        pressure, kernel_sum, wall_pressure = probes
         inside = self._fluid_in_solids()
         v = self.fs[VX:VZ + 1, : self.nf]
         self._clock("sampling", t0)
         return {"time": self.t, "water_level": levels, "pressure": pressure,
-                "probe_kernel_sum": sv[ng * nz:], "wall_pressure": wall_pressure,
+                "probe_kernel_sum": kernel_sum, "wall_pressure": wall_pressure,
                 "force": self._body_force(),
                 "dt": self.dt_cfl, "fluid_mass": self.nf * d.mass, "kinetic_energy": 0.5 * d.mass * float(np.sum(v * v)),
                 "excluded": self.excluded, "fluid_in_solids": inside}
+
+    def _probe_readings(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The probes' fluid pressure [Pa], Shepard sum [1] and wall pressure [Pa] now, in the order
+        of probe_mean.AVERAGED (the state must be sorted and its boundary state current)."""
+        _, sv, spv = self._kernel_sums(self.sensors.probe_pos)
+        return (measure.shepard_pressure(sv, spv, self.case["probe_min_shepard"]), sv, self._wall_pressures())
 
     def _fluid_in_solids(self) -> int:
         """Fluid particles whose centre lies inside a modelled solid (geometry.count_inside_solids)."""
