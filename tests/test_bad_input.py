@@ -198,6 +198,7 @@ def test_bad_sweep_config_stops_the_dry_run(tmp_path, overlay, words):
     ("diffusion", "fourtakas2", "['fourtakas', 'fourtakas_partial', 'molteni', 'none']"),
     ("ddt_hydrostatic", "quadratic", "['exact', 'linear']"),
     ("dt_rule", "c0", "['dsph', 'local']"),
+    ("probe_sampling", "mean", "['instant', 'interval_mean']"),
 ])
 def test_parity_option_errors_name_the_key_the_value_and_the_choices(key, bad, allowed):
     from solver.case import CaseError, load_case
