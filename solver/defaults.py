@@ -17,6 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from . import probe_mean
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -120,7 +122,7 @@ PARAMETERS: dict[str, Parameter] = {
     "probe_sampling": Parameter("instant", str, "what a probe sample is: instant (the reading at the output time, "
                                 "as [DSPH] MeasureTool) or interval_mean (the time mean of the reading over the "
                                 "output interval that ends there, from every time step; solver/probe_mean.py)",
-                                choices=("instant", "interval_mean")),
+                                choices=probe_mean.MODES),
     "threads": Parameter(0, int, "numba threads; 0 = all cores", minimum=0),
     # --- reliability: guards that stop a run (exit code 3) and checkpoints (solver/checkpoint.py)
     "max_excluded_fraction": Parameter(0.05, float, "the run stops when more than this fraction of the initial "

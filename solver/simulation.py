@@ -299,14 +299,10 @@ class Simulation:
         c, d = self.case, self.d
         s = self.sensors
         ng, nz = len(s.gauge_xy), len(s.gauge_z)
-        points = np.concatenate([
-            np.column_stack([np.repeat(s.gauge_xy, nz, axis=0), np.tile(s.gauge_z, ng)]).reshape(-1, 3),
-            s.probe_pos]) if ng + len(s.probe_pos) else np.zeros((0, 3))
-        sm, sv, spv = self._kernel_sums(points)
-        levels = measure.free_surface_levels(sm[: ng * nz].reshape(ng, nz), s.gauge_z,
-                                             c["gauge_mass_limit"] * c["rho0"])
-        probes = (measure.shepard_pressure(sv[ng * nz:], spv[ng * nz:], c["probe_min_shepard"]),
-                  sv[ng * nz:], self._wall_pressures())
+        points = np.column_stack([np.repeat(s.gauge_xy, nz, axis=0), np.tile(s.gauge_z, ng)]).reshape(-1, 3)
+        sm, _, _ = self._kernel_sums(points)
+        levels = measure.free_surface_levels(sm.reshape(ng, nz), s.gauge_z, c["gauge_mass_limit"] * c["rho0"])
+        probes = self._probe_readings()
         if self.averaging:   # the means over the interval that ends here (probe_mean.py)
             probes = np.split(probe_mean.close(self.probe_mean_state, self.t, np.concatenate(probes)), len(probes))
         pressure, kernel_sum, wall_pressure = probes
