@@ -200,8 +200,8 @@ def centred_mean(t, y, width: float) -> np.ndarray:
 
 
 def mean_text(width) -> str:
-    """The caption clause that says a comparison used :func:`centred_mean` ("" when it did not)."""
-    return f"; pressures compared after a centred {width:g} s moving mean on both series" if width else ""
+    """The caption clause that says the pressures went through :func:`centred_mean` ("" when not)."""
+    return f"pressures compared after a centred {width:g} s moving mean on both series" if width else ""
 
 
 def to_common_time_base(t_sim, sim, t_obs, obs, window=None):

@@ -146,7 +146,7 @@ def pressures_table(pressures, obs=None, window=None, reference=None, data_dir=N
         rows.append(row)
     frame = pd.DataFrame(rows, columns=_columns(rows, run_axes(da)))
     caption = (f"SPHERIC Test 2 pressures on the box against the measurements, "
-               f"{_window_text(window)}{mean_text(pressure_mean)}. {METRIC_NOTE}. Peak ratio = simulated / "
+               f"{_window_text(window)}{'; ' + mean_text(pressure_mean) if pressure_mean else ''}. {METRIC_NOTE}. Peak ratio = simulated / "
                "measured maximum. n/a: the run reads no pressure there, or the value is not reported.")
     return Table(name, caption, frame, _reference_notes(ref))
 

@@ -256,5 +256,5 @@ def spheric_summary(levels=None, pressures=None, obs=None, window=None,
     caption = _caption("SPHERIC Test 2 summary over H1-H4 and P1-P8",
                        "the SPHERIC Test 2 measurements (Kleefsman et al. 2005)", window,
                        " Arrival = first time the level exceeds 0.01 m. RMSE in the row's units."
-                       + (f" Pressures{mean_text(pressure_mean)[len('; pressures'):]}." if pressure_mean else ""))
+                       + (f" {mean_text(pressure_mean).capitalize()}." if pressure_mean else ""))
     return Table(name, caption, frame, list(dict.fromkeys(notes)))

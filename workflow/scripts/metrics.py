@@ -73,13 +73,14 @@ def main(smk) -> None:
                                                     reference_or_none(p))
         for note in notes:
             log.info("%s: %s", var, note)
+        width = None if var == "water_level" else pressure_mean     # levels are never averaged
         for params, run in iter_runs(da):
-            frame = compare(run, ref, window, mean_width=None if var == "water_level" else pressure_mean)
+            frame = compare(run, ref, window, mean_width=width)
             for rec in frame.to_dict("records"):
                 rows.append(
                     {"run": run_label(params), **params, "quantity": var, **rec,
                      "reference": ref_desc,
-                     "mean_width_s": (pressure_mean or 0.0) if var != "water_level" else 0.0}
+                     "mean_width_s": width or 0.0}
                 )
     frame = pd.DataFrame(rows)
     atomic_write_text(smk.output.csv, frame.to_csv(index=False, float_format="%.6g"))
