@@ -13,6 +13,10 @@ Going on from a checkpoint: a rerun with a later ``t_end`` (or an ``output_inter
 whole multiple of the old one) resumes from the newest checkpoint; ``--keep-state`` keeps the
 final state of a finished run, so that it can be extended later.
 
+A run whose process compiled the solver's loops (a cold Numba cache) starts itself again once,
+after its first step, on the code it has just cached, so that its numbers are those of every later
+run (solver/cached_code.py).
+
 With the case key ``snapshot_interval`` > 0 the run also writes particle snapshots for ParaView
 into RUN.snapshots/ beside RUN.nc (open RUN.snapshots/RUN.pvd; solver/snapshots.py).
 """
@@ -23,6 +27,7 @@ import signal
 import sys
 from pathlib import Path
 
+from . import cached_code
 from .case import CaseError
 from .checkpoint import CheckpointError
 from .defaults import CHECKPOINT_EVERY_S
@@ -75,6 +80,14 @@ def _non_negative(text: str) -> float:
     return value
 
 
+class _CompiledHere(Exception):
+    """This process compiled the solver's loops: the run starts again on the cached code."""
+
+    def __init__(self, names: list[str]):
+        super().__init__(", ".join(names))
+        self.names = names
+
+
 class _Interrupted(Exception):
     """SIGTERM/SIGINT arrived: a checkpoint has been written, the run stops."""
 
@@ -83,7 +96,9 @@ class _Interrupted(Exception):
         self.signum = signum
 
 
-def cmd_run(args: argparse.Namespace) -> int:
+def cmd_run(args: argparse.Namespace, restart_allowed: bool = False) -> int:
+    """The ``run`` command. ``restart_allowed``: a process that compiled the loops starts itself
+    again on the cached code (solver/cached_code.py); only where this process is the command."""
     from . import checkpoint as ck
     from .case import load_case
 
@@ -95,7 +110,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     where = ck.folder(out)
     held = ck.lock(where)                         # one solver per output
     try:
-        return _run_locked(args, case, out, where)
+        return _run_locked(args, case, out, where, restart_allowed)
+    except _CompiledHere as here:
+        compiled = here.names
     except WriteError as exc:
         print(f"error: {exc}. {_what_is_kept(where, case)}", file=sys.stderr)
         return EXIT_WRITE_FAILED
@@ -103,6 +120,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         held.close()
         if where.is_dir() and not any(where.glob("ckpt-*.json")):
             ck.remove(where)                      # nothing to resume from: no empty folder left
+    cached_code.restart(compiled)                 # the lock is released: the new process takes it
+    return 0                                      # not reached: restart replaces this process
 
 
 def _what_is_kept(where: Path, case: dict) -> str:
@@ -150,7 +169,7 @@ def _finish(sim, ds, out: Path, where: Path, keep_state: bool) -> None:
         ck.remove(where)
 
 
-def _run_locked(args: argparse.Namespace, case: dict, out: Path, where: Path) -> int:
+def _run_locked(args: argparse.Namespace, case: dict, out: Path, where: Path, check_code: bool) -> int:
     from . import checkpoint as ck
     from . import snapshots
     from .guards import PhysicsError
@@ -176,8 +195,14 @@ def _run_locked(args: argparse.Namespace, case: dict, out: Path, where: Path) ->
     saver = ck.Checkpointer(where, args.checkpoint_every, case["checkpoint_interval"], t_start=sim.t,
                             t_end=case["t_end"], log=None if args.quiet else sys.stderr)
     pending: list[int] = []
+    first_step = [sim.steps + 1] if check_code else []    # by then every hot loop has been called
 
     def hook(s) -> None:
+        if first_step and s.steps >= first_step[0]:
+            first_step.clear()
+            compiled = cached_code.compiled_here()
+            if compiled:
+                raise _CompiledHere(compiled)
         saver(s)
         if pending:
             ck.write(s, where)
@@ -221,7 +246,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         if args.command == "run":
-            return cmd_run(args)
+            return cmd_run(args, restart_allowed=argv is None and cached_code.may_restart())
         from .bench import run_bench
         return run_bench(args.case, args.steps, args.json, args.threads, args.overrides, args.cache)
     except (CaseError, CheckpointError) as exc:
