@@ -2,8 +2,8 @@
 
 Numba's code compiled in the running process and the same functions loaded from its on-disk
 cache (``cache=True``) can round the float32 pair sums differently (docs/performance.md,
-"Reproducibility, and its one limit"): the in-process code is built by LLVM's JIT, the cached
-code is the object file Numba wrote, and the two are not always the same instructions. A run that
+"Reproducibility, and its one limit"; the assembly Numba prints is the same for both, so the
+difference lies somewhere in Numba's JIT and cache paths, not in this project's code). A run that
 compiled its loops therefore differs at round-off level from every later run of the same case,
 and in a dam break (a chaotic flow) such a difference can grow to the third digit of a gauge's
 W*. On a fresh checkout, Snakemake's first run of a sweep was that run.
