@@ -14,7 +14,8 @@ just filled the cache, and it starts itself again (``os.execv``, the same comman
 process loads every loop from the cache, as any later run will. The check happens once, and a
 restarted process never restarts again (``RESTARTED_ENV``), so a cache that cannot be written
 costs one restart, not a loop. Nothing has been written by then but the t = 0 snapshot, which
-the new process writes again.
+the new process writes again. A SIGTERM or SIGINT that arrives while the loops compile stops the
+run as at any other step (a checkpoint, exit 128 + N); it never restarts it.
 """
 from __future__ import annotations
 

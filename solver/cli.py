@@ -198,7 +198,7 @@ def _run_locked(args: argparse.Namespace, case: dict, out: Path, where: Path, ch
     first_step = [sim.steps + 1] if check_code else []    # by then every hot loop has been called
 
     def hook(s) -> None:
-        if first_step and s.steps >= first_step[0]:
+        if first_step and s.steps >= first_step[0] and not pending:   # a signal stops, never restarts
             first_step.clear()
             compiled = cached_code.compiled_here()
             if compiled:

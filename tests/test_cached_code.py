@@ -8,8 +8,10 @@ pressure. The run command therefore starts itself again on the cached code once 
 the cache; then the cold run and the warm run agree bit for bit.
 """
 import os
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import xarray as xr
@@ -21,19 +23,46 @@ CASE = "config/cases/hydrostatic.yaml"
 NOTE = "starting again on the cached code"
 
 
-def run(out, env):
-    args = [sys.executable, "-m", "solver", "run", CASE, "--out", str(out), "--quiet", "--threads", "2",
+def solver_args(out):
+    return [sys.executable, "-m", "solver", "run", CASE, "--out", str(out), "--quiet", "--threads", "2",
             "--set", "t_end=0.2", "--set", "output_interval=0.02"]
-    proc = subprocess.run(args, capture_output=True, text=True, env=env)
+
+
+def run(out, env):
+    proc = subprocess.run(solver_args(out), capture_output=True, text=True, env=env)
     assert proc.returncode == 0, proc.stderr
     return proc.stderr
 
 
-def test_cold_cache_run_restarts_once_and_matches_the_warm_run(tmp_path):
+def cold_env(cache):
     env = {k: v for k, v in os.environ.items() if k != RESTARTED_ENV}
-    env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba")           # an empty cache: everything compiles
+    env["NUMBA_CACHE_DIR"] = str(cache)                   # an empty cache: everything compiles
+    return env
+
+
+def test_a_cold_run_stops_on_a_signal_and_restarts_only_for_code_it_compiled(tmp_path):
+    env = cold_env(tmp_path / "numba")
+    # 1. SIGTERM while the first step compiles: the run stops with a checkpoint; it never restarts.
+    #    The t = 0 snapshot is written just before the first step, which then compiles for seconds.
+    stopped = tmp_path / "stopped.nc"
+    first = subprocess.Popen(solver_args(stopped) + ["--set", "snapshot_interval=0.02"],
+                             stderr=subprocess.PIPE, text=True, env=env)
+    snapshot0 = tmp_path / "stopped.snapshots" / "snapshot_000000.vtu"
+    deadline = time.monotonic() + 300
+    while not snapshot0.exists() and first.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    first.send_signal(signal.SIGTERM)
+    err = first.communicate(timeout=600)[1]
+    assert first.returncode == 128 + signal.SIGTERM, err
+    assert "interrupted by signal" in err and NOTE not in err, err
+    # 2. the cache is full now, but for the pair loop: the run compiles it, restarts once, and then
+    #    gives bitwise the numbers of the next run, which compiles nothing
+    removed = list((tmp_path / "numba").rglob("interaction.fluid_rates-*"))
+    assert removed
+    for path in removed:
+        path.unlink()
     cold = run(tmp_path / "cold.nc", env)
-    assert cold.count(NOTE) == 1, cold
+    assert cold.count(NOTE) == 1 and "fluid_rates" in cold, cold
     warm = run(tmp_path / "warm.nc", env)
     assert NOTE not in warm, warm
     a, b = xr.open_dataset(tmp_path / "cold.nc"), xr.open_dataset(tmp_path / "warm.nc")
