@@ -10,7 +10,7 @@ W*. On a fresh checkout, Snakemake's first run of a sweep was that run.
 
 So the ``run`` command checks, after its first step (by then every hot loop has been called),
 whether this process compiled any of the solver's cached functions. If it did, the process has
-just filled the cache, and it starts itself again (``os.execv``, the same command line); the new
+just filled the cache, and it starts itself again (``os.execve``, the same command line); the new
 process loads every loop from the cache, as any later run will. The check happens once, and a
 restarted process never restarts again (``RESTARTED_ENV``), so a cache that cannot be written
 costs one restart, not a loop. Nothing has been written by then but the t = 0 snapshot, which
@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterable
 
 from numba.core.dispatcher import Dispatcher
 
@@ -30,11 +29,10 @@ RESTARTED_ENV = "DAMBREAK_CACHED_CODE_RESTART"
 PACKAGE = __name__.rpartition(".")[0]
 
 
-def solver_dispatchers(modules: Iterable[object] | None = None) -> list[Dispatcher]:
+def solver_dispatchers() -> list[Dispatcher]:
     """The cached (``cache=True``) Numba functions of the loaded solver modules, each once."""
-    if modules is None:
-        modules = [m for name, m in list(sys.modules.items())
-                   if m is not None and (name == PACKAGE or name.startswith(PACKAGE + "."))]
+    modules = [m for name, m in list(sys.modules.items())
+               if m is not None and (name == PACKAGE or name.startswith(PACKAGE + "."))]
     found: dict[int, Dispatcher] = {}
     for module in modules:
         for obj in vars(module).values():
@@ -43,11 +41,9 @@ def solver_dispatchers(modules: Iterable[object] | None = None) -> list[Dispatch
     return list(found.values())
 
 
-def compiled_here(dispatchers: Iterable[Dispatcher] | None = None) -> list[str]:
-    """Names of the cached functions that this process compiled rather than loaded (sorted)."""
-    if dispatchers is None:
-        dispatchers = solver_dispatchers()
-    return sorted({d.py_func.__qualname__ for d in dispatchers if sum(d.stats.cache_misses.values())})
+def compiled_here() -> list[str]:
+    """Names of the solver's cached functions that this process compiled rather than loaded (sorted)."""
+    return sorted({d.py_func.__qualname__ for d in solver_dispatchers() if sum(d.stats.cache_misses.values())})
 
 
 def may_restart(env: dict[str, str] | None = None) -> bool:
