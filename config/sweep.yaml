@@ -16,11 +16,13 @@ preset: default
 
 # --- the default sweep: the paper's grid (3 resolutions x kappa x DBC/mDBC, no mDBC at the
 # coarsest: 10 runs) at resolutions and a window sized for a 2-core machine (README, "What it
-# costs": 11.4 min from a fresh clone at 9d684d9, 23.9 min at 28d0dd0 in a slower hour).
+# costs").
 case: capasso2021          # config/cases/<case>.yaml (or a path to a case file)
 s: 0.01                    # [m] gate-wall thickness; dp = s / n_p
 axes:
-  n_p: [0.4, 0.5, 0.6]     # dp = 25, 20, 16.7 mm: the analogues of the paper's s/2, s/3, s/4
+  n_p: [0.4, 0.6, 0.8]     # dp = 25, 16.7, 12.5 mm: the paper's s/2, s/3, s/4 (n_p 2, 3, 4) times 5.
+                           # Each divides the reservoir's 0.25 x 0.5 x 0.15 m, so every run holds
+                           # the nominal water; n_p 0.5 (dp 20 mm) would build 10 % less (README)
   kappa: [1.0, 1.2]        # h = kappa * sqrt(3) * dp
   bc: [dbc, mdbc]          # the paper's two treatments ("DBC" = mDBC on dry surfaces, see README)
 exclude:

@@ -140,3 +140,28 @@ def test_preset_axis_wins_over_inherited_fixed_key():
     assert sweep.apply_preset(cfg)["fixed"]["bc"] == "dbc"
     # without the preset axis the inherited fixed key stays
     assert sweep.apply_preset(_cfg(fixed={"bc": "dbc_all"}))["fixed"] == {"bc": "dbc_all"}
+
+
+@pytest.mark.parametrize("preset", ["default", "paper"])
+def test_every_shipped_capasso_resolution_builds_the_nominal_water(preset):
+    """On the dp lattice a reservoir extent that is not a whole number of dp loses or gains up to
+    dp/2 per face (docs/case-geometry.md): n_p = 0.5 (dp 20 mm) built 0.24 x 0.5 x 0.14 m of the
+    0.25 x 0.5 x 0.15 m reservoir, 10 % of the water short. Every resolution a shipped Capasso
+    preset runs must hold the nominal mass, so that its rows compare like with like."""
+    from solver.case import load_case
+    from solver.derived import derive
+    from solver.defaults import default_values
+    from solver.geometry import fluid_points, model_solids, nominal_fluid_mass
+    from solver.validate import SECTION_KEYS
+    config = yaml.safe_load((ROOT / "config" / "sweep.yaml").read_text())
+    config["preset"] = preset
+    sw = sweep.resolve(config, str(ROOT), default_values(), SECTION_KEYS)
+    geometry = {}     # the --set list without the keys that leave the geometry alone
+    for point in sw.points:
+        sets = [f"{k}={v}" for k, v in point.sets if k == "dp" or k.endswith("thicken")]
+        geometry[tuple(sets)] = point.label
+    assert len({s for sets in geometry for s in sets if s.startswith("dp=")}) == 3
+    for sets, label in geometry.items():
+        case = load_case(ROOT / "config" / "cases" / "capasso2021.yaml", list(sets))
+        built = len(fluid_points(case, model_solids(case))) * derive(case).mass
+        assert built == pytest.approx(nominal_fluid_mass(case), rel=1e-3), label
