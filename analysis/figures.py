@@ -262,6 +262,7 @@ def diagnostics_figure(diagnostics) -> Figure:
             s = _diagnostic_series(ds, var, params)
             ax.plot(s["time"], s, lw=0.9, color=f"C{k % 10}", label=run_label(params))
     axes[2].set_yscale("log")
+    _mass_axis(axes[0])
     wall = [float(_select(ds["wall_time_s"], p)) for p, _ in runs]
     axes[5].barh(range(len(runs)), wall, color=[f"C{k % 10}" for k in range(len(runs))])
     axes[5].set_yticks(range(len(runs)), [str(k + 1) for k in range(len(runs))], fontsize=6)
@@ -271,6 +272,16 @@ def diagnostics_figure(diagnostics) -> Figure:
     axes[0].legend(fontsize=5)
     fig.suptitle("sweep diagnostics per run", fontsize=TITLE_SIZE)
     return fig
+
+
+def _mass_axis(ax) -> None:
+    """Plain tick labels and at least +-1 % of the mass in view: a mass kept to round-off would
+    otherwise get an axis of +-1e-11 kg under an offset label ('1e-11+1.875e1')."""
+    ax.ticklabel_format(axis="y", style="plain", useOffset=False)
+    lo, hi = ax.get_ylim()
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    half = max(half, 0.01 * abs(mid))
+    ax.set_ylim(mid - half, mid + half)
 
 
 def _open(path) -> xr.Dataset:

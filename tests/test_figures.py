@@ -294,7 +294,7 @@ def test_convergence_figure_leaves_out_the_reference_run(make_levels):
 
 def synthetic_diagnostics(make_levels):
     lv = make_levels(axes=AXES, gauges=("P1",), missing=MISSING).water_level.sel(gauge="P1")
-    ds = xr.Dataset({"fluid_mass": 19.2 + 0 * lv, "kinetic_energy": lv * 10.0,
+    ds = xr.Dataset({"fluid_mass": 19.2 + 1e-12 * lv, "kinetic_energy": lv * 10.0,   # mass kept to round-off
                      "dt": (1e-4 + 0 * lv).where(lv.time > 0, 0.0)})
     first = lv.isel(time=0, drop=True)
     ds["wall_time_s"] = (100.0 + 10 * np.arange(4.0).reshape(2, 2) + 0 * first).where(
@@ -320,6 +320,9 @@ def test_diagnostics_figure_one_line_and_bar_per_run(make_levels, tmp_path):
     assert inside.get_ylabel() == "share of the fluid [%]"
     assert (mass.get_ylabel(), energy.get_ylabel(), dt.get_ylabel()) == (
         "fluid mass [kg]", "kinetic energy [J]", "time step dt [s]")
+    lo, hi = mass.get_ylim()                          # the mass reads as 19.2 kg, flat, not as
+    assert lo < 19.2 * 0.995 and hi > 19.2 * 1.005   # +-1e-11 under an offset label
+    assert mass.yaxis.get_major_formatter().get_useOffset() is False
     assert dt.get_yscale() == "log" and all(
         np.isnan(ln.get_ydata()[0]) for ln in dt.get_lines())   # dt = 0 at t = 0 is not drawn
     widths = [bar.get_width() for bar in wall.patches]
