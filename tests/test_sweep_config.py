@@ -1,7 +1,8 @@
 """The sweep library on its own (workflow/scripts/sweep.py, presets.py, resources.py), no Snakemake.
 
-Labels and --set text, the grid with its excludes, the preset overlay and the cost model; the
-tests that run the snakemake command are in tests/test_workflow.py.
+Labels and --set text, the grid with its excludes, the preset overlay, the cost model, and the
+water that each resolution of the shipped Capasso presets builds; the tests that run the
+snakemake command are in tests/test_workflow.py.
 """
 
 import sys
@@ -15,6 +16,12 @@ sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 import resources  # noqa: E402  (workflow/scripts/resources.py)
 import sweep  # noqa: E402  (workflow/scripts/sweep.py)
 from stub_case import STUB_CASE  # noqa: E402  (tests/stub_case.py)
+
+from solver.case import load_case  # noqa: E402
+from solver.defaults import default_values  # noqa: E402
+from solver.derived import derive  # noqa: E402
+from solver.geometry import fluid_points, model_solids, nominal_fluid_mass  # noqa: E402
+from solver.validate import SECTION_KEYS  # noqa: E402
 
 
 def test_format_label_is_short_and_stable():
@@ -148,11 +155,6 @@ def test_every_shipped_capasso_resolution_builds_the_nominal_water(preset):
     dp/2 per face (docs/case-geometry.md): n_p = 0.5 (dp 20 mm) built 0.24 x 0.5 x 0.14 m of the
     0.25 x 0.5 x 0.15 m reservoir, 10 % of the water short. Every resolution a shipped Capasso
     preset runs must hold the nominal mass, so that its rows compare like with like."""
-    from solver.case import load_case
-    from solver.derived import derive
-    from solver.defaults import default_values
-    from solver.geometry import fluid_points, model_solids, nominal_fluid_mass
-    from solver.validate import SECTION_KEYS
     config = yaml.safe_load((ROOT / "config" / "sweep.yaml").read_text())
     config["preset"] = preset
     sw = sweep.resolve(config, str(ROOT), default_values(), SECTION_KEYS)
@@ -162,6 +164,6 @@ def test_every_shipped_capasso_resolution_builds_the_nominal_water(preset):
         geometry[tuple(sets)] = point.label
     assert len({s for sets in geometry for s in sets if s.startswith("dp=")}) == 3
     for sets, label in geometry.items():
-        case = load_case(ROOT / "config" / "cases" / "capasso2021.yaml", list(sets))
+        case = load_case(sw.case_file, list(sets))
         built = len(fluid_points(case, model_solids(case))) * derive(case).mass
         assert built == pytest.approx(nominal_fluid_mass(case), rel=1e-3), label
