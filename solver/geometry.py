@@ -20,7 +20,7 @@ from . import boundary
 from .defaults import FLUID_MASS_WARN_FRACTION
 from .derived import Derived
 from .eos import hydrostatic_density
-from .lattice import Modelled, cell_centres, fluid_cells, model_solids
+from .lattice import Modelled, cell_centres, fitting_spacings, fluid_cells, model_solids
 from .shapes import inside, to_frame, to_global
 
 # points this close to a modelled surface count as on it [m per m of dp]
@@ -143,15 +143,21 @@ def nominal_fluid_mass(case: dict[str, Any]) -> float:
     return case["rho0"] * sum(float(np.prod(np.subtract(b["max"], b["min"]))) for b in case["fluid"])
 
 
-def check_fluid_mass(built: float, nominal: float, dp: float) -> None:
-    """Warn (FluidMassWarning) when the built fluid mass is off the nominal one by more than the limit."""
+def check_fluid_mass(built: float, nominal: float, dp: float, blocks: list[dict[str, Any]]) -> None:
+    """Warn (FluidMassWarning) when the built fluid mass is off the nominal one by more than the
+    limit, naming the nearest spacings at which the blocks would be built to their extents and
+    volume within half that limit (lattice.fitting_spacings)."""
     off = built / nominal - 1.0
     if abs(off) > FLUID_MASS_WARN_FRACTION:
+        near = fitting_spacings(blocks, dp, 0.5 * FLUID_MASS_WARN_FRACTION)
+        hint = (" (within 25 % of dp, the blocks are built to their extents and volume within "
+                f"{0.5 * FLUID_MASS_WARN_FRACTION:.0%} at " + " and ".join(f"dp = {c:g} m" for c in near) + ")"
+                ) if near else ""
         warnings.warn(
             f"the fluid built on the dp = {dp:g} m lattice holds {built:.6g} kg, {off:+.1%} off the nominal "
             f"{nominal:.6g} kg (block volume * rho0; limit {FLUID_MASS_WARN_FRACTION:.0%}): a block whose extent is "
             f"not a whole multiple of dp loses or gains up to dp/2 at each face; choose dp to divide the blocks' "
-            f"extents, or move their faces onto the lattice planes k dp", FluidMassWarning, stacklevel=3)
+            f"extents{hint}, or move their faces onto the lattice planes k dp", FluidMassWarning, stacklevel=3)
 
 
 def initial_depth(pts: np.ndarray, blocks: list[dict[str, Any]], reach: float) -> np.ndarray:
@@ -225,7 +231,7 @@ def build_particles(case: dict[str, Any], derived: Derived) -> Particles:
     body, gate = _labels(parts, built[0][0], solids[0], body_names, len(bound))
     fluid = fluid_points(case, solids)
     nominal = nominal_fluid_mass(case)
-    check_fluid_mass(len(fluid) * derived.mass, nominal, case["dp"])
+    check_fluid_mass(len(fluid) * derived.mass, nominal, case["dp"], case["fluid"])
 
     def rho(pts: np.ndarray, reach: float) -> np.ndarray:
         depth = initial_depth(pts, case["fluid"], reach)

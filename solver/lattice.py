@@ -70,6 +70,39 @@ def fluid_cells(lo: float, hi: float, dp: float) -> tuple[int, int]:
     return math.floor(lo / dp - 0.5 + _TIE) + 1, plane(hi, dp)
 
 
+def block_extent_errors(blocks: list[dict[str, Any]], dp: float) -> list[float]:
+    """Relative error of each fluid block's built extent along each axis at spacing dp: the
+    lattice cells it holds (``fluid_cells``) times dp, against max - min."""
+    errors = []
+    for block in blocks:
+        for k in range(3):
+            first, end = fluid_cells(block["min"][k], block["max"][k], dp)
+            errors.append((end - first) * dp / (block["max"][k] - block["min"][k]) - 1.0)
+    return errors
+
+
+def _fits(blocks: list[dict[str, Any]], dp: float, tolerance: float) -> bool:
+    """Every block's extent along each axis, and the blocks' total volume, within tolerance."""
+    errors = block_extent_errors(blocks, dp)
+    nominal = [math.prod(b["max"][k] - b["min"][k] for k in range(3)) for b in blocks]
+    built = [v * math.prod(1.0 + e for e in errors[3 * i:3 * i + 3]) for i, v in enumerate(nominal)]
+    return max(abs(e) for e in errors) <= tolerance and abs(sum(built) / sum(nominal) - 1.0) <= tolerance
+
+
+def fitting_spacings(blocks: list[dict[str, Any]], dp: float, tolerance: float,
+                     span: float = 0.25, digits: int = 3) -> list[float]:
+    """Spacings within +-span * dp, rounded to ``digits`` significant digits, at which every fluid
+    block is built to within ``tolerance`` (a fraction) of its extent along each axis and the
+    blocks hold their nominal volume to the same tolerance: the nearest one below dp and the
+    nearest above, where they exist."""
+    scale = 10.0 ** (math.floor(math.log10(dp)) - digits + 1)
+    steps = range(math.ceil(dp * (1 - span) / scale), math.floor(dp * (1 + span) / scale) + 1)
+    fits = [round(k * scale, 15) for k in steps if _fits(blocks, k * scale, tolerance)]
+    below = [c for c in fits if c < dp]
+    above = [c for c in fits if c > dp]
+    return ([below[-1]] if below else []) + ([above[0]] if above else [])
+
+
 def cell_centres(first: np.ndarray, end: np.ndarray, dp: float) -> np.ndarray:
     """Centres of every cell of the integer box [first, end), as an (n, 3) array [m]."""
     axes = [(np.arange(first[k], end[k]) + 0.5) * dp for k in range(3)]

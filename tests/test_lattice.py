@@ -1,4 +1,5 @@
 """Solids and fluid on the dp lattice, as GenCase builds them (solver/lattice.py, solver/geometry.py)."""
+import re
 import warnings
 
 import numpy as np
@@ -141,3 +142,22 @@ def test_points_inside_solids_are_counted_once_and_the_gate_moves_with_its_rise(
     risen = np.array([[0.27, 0.25, 0.1], [0.27, 0.25, 0.45]])
     assert list(inside_solid(risen, solids["gate"], rise=0.3)) == [False, True]
     assert list(inside_solid(risen, solids["gate"], rise=0.0)) == [True, False]
+
+
+@pytest.mark.parametrize("path, dp", [(SPHERIC, 0.047), (CAPASSO, 0.02)])
+def test_mass_warning_names_nearby_spacings_that_hold_the_water(path, dp):
+    """SPHERIC at its reference dp builds 1.046 of its water, Capasso at dp 0.02 0.896 (the
+    reservoir's 0.25 and 0.15 m are 12.5 and 7.5 spacings). The warning names the nearest dp
+    below and above at which the blocks fit; built there, each holds its water to 1 %."""
+    case = load_case(path, [f"dp={dp}"])
+    with pytest.warns(FluidMassWarning) as record:
+        build_particles(case, derive(case))
+    message = str(record[0].message)
+    named = [float(v) for v in re.findall(r"dp = ([0-9.e-]+) m", message.split("within 25 % of dp")[1])]
+    assert len(named) == 2 and named[0] < dp < named[1], message
+    for spacing in named:
+        case = load_case(path, [f"dp={spacing}"])
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", FluidMassWarning)
+            parts = build_particles(case, derive(case))
+        assert len(parts.fluid_pos) * derive(case).mass == pytest.approx(parts.fluid_mass_nominal, rel=0.01)
