@@ -153,7 +153,10 @@ benchmarks_dir: benchmarks/runs/{preset}
 
 solver_cmd: python -m solver   # command prefix; `run CASE --out RUN.nc ...` is appended
 cases_dir: config/cases        # relative to the project root
-threads: 2                     # per run (--threads); raise on a cluster with --set-threads
+threads: 1                     # per run (--threads): `snakemake --cores 2` then runs two runs at a time,
+                               # which on 2 cores gets more done than one run on 2 threads (README, "What
+                               # it costs"); results are the same for any thread count. Raise it for a
+                               # preset with one long run (--config threads=2), or on a cluster (--set-threads)
 check_case_values: true        # every grid point through the solver's case validation at start
 snapshots:
   interval: 0              # [s] particle snapshots for ParaView every so many simulated seconds, in
