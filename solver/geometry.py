@@ -23,6 +23,8 @@ from .eos import hydrostatic_density
 from .lattice import Modelled, cell_centres, fitting_spacings, fluid_cells, model_solids
 from .shapes import inside, to_frame, to_global
 
+# the FluidMassWarning looks for spacings that fit the blocks within this fraction of dp
+_FIT_SPAN = 0.25
 # points this close to a modelled surface count as on it [m per m of dp]
 _ON_SURFACE = 1e-9
 
@@ -149,8 +151,8 @@ def check_fluid_mass(built: float, nominal: float, dp: float, blocks: list[dict[
     volume within half that limit (lattice.fitting_spacings)."""
     off = built / nominal - 1.0
     if abs(off) > FLUID_MASS_WARN_FRACTION:
-        near = fitting_spacings(blocks, dp, 0.5 * FLUID_MASS_WARN_FRACTION)
-        hint = (" (within 25 % of dp, the blocks are built to their extents and volume within "
+        near = fitting_spacings(blocks, dp, 0.5 * FLUID_MASS_WARN_FRACTION, _FIT_SPAN)
+        hint = (f" (within {100 * _FIT_SPAN:g} % of dp, the blocks are built to their extents and volume within "
                 f"{0.5 * FLUID_MASS_WARN_FRACTION:.0%} at " + " and ".join(f"dp = {c:g} m" for c in near) + ")"
                 ) if near else ""
         warnings.warn(

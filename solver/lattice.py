@@ -89,8 +89,8 @@ def _fits(blocks: list[dict[str, Any]], dp: float, tolerance: float) -> bool:
     return max(abs(e) for e in errors) <= tolerance and abs(sum(built) / sum(nominal) - 1.0) <= tolerance
 
 
-def fitting_spacings(blocks: list[dict[str, Any]], dp: float, tolerance: float,
-                     span: float = 0.25, digits: int = 3) -> list[float]:
+def fitting_spacings(blocks: list[dict[str, Any]], dp: float, tolerance: float, span: float,
+                     digits: int = 3) -> list[float]:
     """Spacings within +-span * dp, rounded to ``digits`` significant digits, at which every fluid
     block is built to within ``tolerance`` (a fraction) of its extent along each axis and the
     blocks hold their nominal volume to the same tolerance: the nearest one below dp and the
