@@ -89,6 +89,31 @@ def iter_runs(da: xr.DataArray, include_missing: bool = False
         yield run_params(sub, axes), sub
 
 
+def constant_gauges(sub: xr.DataArray, window=None) -> list[tuple[str, float]]:
+    """(gauge, value) for each gauge at which the run's series is constant over ``window``
+    ((t0, t1) [s] on the run's ``time``; None: all of it), ignoring NaN samples.
+
+    For a water level that is a gauge dry throughout (0 m). Pearson r and the printed R* divide
+    by the series' spread, so they are undefined there; W* stays defined, but then measures only
+    how much the reference itself varies (docs/metrics.md, "Edge cases").
+    """
+    t = sub["time"].values
+    inside = np.ones(t.shape, bool) if window is None else (t >= window[0]) & (t <= window[1])
+    flat = []
+    for name in [str(g) for g in sub["gauge"].values]:
+        vals = sub.sel(gauge=name).values[inside]
+        if is_constant(vals):
+            flat.append((name, float(vals[np.isfinite(vals)][0])))
+    return flat
+
+
+def is_constant(values) -> bool:
+    """True if the finite samples of ``values`` exist and are all equal (NaN samples ignored)."""
+    finite = np.asarray(values, float)
+    finite = finite[np.isfinite(finite)]
+    return bool(finite.size) and np.ptp(finite) == 0.0
+
+
 def wall_thickness(attrs: Mapping | None) -> float:
     """s [m] of dp = s / n_p: a combined dataset's ``sweep_s`` attribute, else :data:`DEFAULT_S`."""
     value = (attrs or {}).get("sweep_s")

@@ -24,7 +24,7 @@ import xarray as xr
 from . import experimental
 from .metrics import compare, mean_text
 from .reference import preload, resolve_reference
-from .runs import (as_dataarray, iter_runs, run_axes, run_label, select_runs,
+from .runs import (as_dataarray, constant_gauges, iter_runs, run_axes, run_label, select_runs,
                    unconstrained_keys)
 from .table_roles import ROLE_SPECS
 from .tableformat import FORMATS, Table
@@ -76,19 +76,9 @@ def _wide_row(params, run, ref_da, ref_params, stations, window, status, notes):
 
 
 def _note_constant_series(sub: xr.DataArray, params, window, notes: list) -> None:
-    """Say where a run's series is constant over the window (a gauge dry throughout).
-
-    Pearson r and the printed R* divide by the series' spread, so they are undefined (n/a) there;
-    W* stays defined as long as the reference varies.
-    """
-    t = sub["time"].values
-    inside = np.ones(t.shape, bool) if window is None else (t >= window[0]) & (t <= window[1])
-    flat = []
-    for name in [str(g) for g in sub["gauge"].values]:
-        vals = sub.sel(gauge=name).values[inside]
-        vals = vals[np.isfinite(vals)]
-        if vals.size and np.ptp(vals) == 0.0:
-            flat.append(f"{name} = {vals[0]:g} {_units(sub)}")
+    """Say where a run's series is constant over the window (a gauge dry throughout): Pearson r
+    and the printed R* are n/a there (:func:`analysis.runs.constant_gauges`)."""
+    flat = [f"{name} = {value:g} {_units(sub)}" for name, value in constant_gauges(sub, window)]
     if flat:
         notes.append(f"run {run_label(params)} is constant over the window at {', '.join(flat)} "
                      "(a level of 0 m: dry throughout). Pearson r and R* as printed divide by "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -19,17 +20,27 @@ from ._atomic import atomic_savefig
 from .figures import DPI, TITLE_SIZE, _tdim, add_caption
 from .metrics import to_common_time_base, willmott_index
 from .reference import resolve_reference
-from .runs import as_dataarray, dp_of, iter_runs, matches, run_axes, run_label, wall_thickness
+from .runs import as_dataarray, dp_of, is_constant, iter_runs, matches, run_axes, run_label, wall_thickness
 
 PANEL_AXIS = "bc"  # with more hidden combinations than MAX_PANELS, one panel per value of this axis
 MAX_PANELS = 6     # the W* heat map's panels side by side (3.2 in each)
 
 
+class RunAgreement(NamedTuple):
+    """One run's W* [-] per gauge against the reference, and the gauges at which the run's own
+    series is constant over the window (dry throughout: its W* there is set by the reference
+    alone, 1 - N mean(o) / (N mean(o) + sum|o - mean(o)|) for a level of 0)."""
+
+    params: dict
+    wstar: dict
+    dry: frozenset
+
+
 def wstar_per_run(levels, obs=None, window=None, data_dir=None, reference=None):
     """W* [-] per existing run and gauge against the reference (:func:`resolve_reference`).
 
-    Returns ``(rows, ref_params, ref_desc)``: ``rows`` is a list of ``(params, {gauge: W*})``
-    over the gauges that the reference has; ``ref_params`` is the reference run's parameters
+    Returns ``(rows, ref_params, ref_desc)``: ``rows`` is a list of :class:`RunAgreement` over
+    the gauges that the reference has; ``ref_params`` is the reference run's parameters
     (None for measured data). ``reference``: axis values that limit the choice of the reference
     run (config ``analysis.reference``).
     """
@@ -39,13 +50,15 @@ def wstar_per_run(levels, obs=None, window=None, data_dir=None, reference=None):
     gauges = [str(g) for g in da["gauge"].values if str(g) in ref_names]
     rows = []
     for params, run in iter_runs(da):
-        ws = {}
+        ws, dry = {}, set()
         for gname in gauges:
             s, r = run.sel(gauge=gname), ref.sel(gauge=gname)
             _, si, oi = to_common_time_base(s["time"].values, s.values, r[_tdim(r)].values,
                                             r.values, window)
             ws[gname] = willmott_index(si, oi)
-        rows.append((params, ws))
+            if is_constant(si):
+                dry.add(gname)
+        rows.append(RunAgreement(params, ws, frozenset(dry)))
     return rows, ref_params, ref_desc
 
 
@@ -61,7 +74,7 @@ def wstar_grid(levels, x_axis: str, y_axis: str, obs=None, gauge=None, fixed=Non
     _check_run_axes(da, (x_axis, y_axis))
     fixed = dict(fixed or {})
     rows, _, ref_desc = wstar_per_run(da, obs, window, data_dir, reference)
-    values, xv, yv = _grid_from_rows(da, rows, x_axis, y_axis, gauge, fixed)
+    values, _, xv, yv = _grid_from_rows(da, rows, x_axis, y_axis, gauge, fixed)
     others = [a for a in run_axes(da) if a not in (x_axis, y_axis)]
     return values, xv, yv, _grid_description(gauge, ref_desc, others, fixed)
 
@@ -73,17 +86,22 @@ def _check_run_axes(da, names) -> None:
 
 
 def _grid_from_rows(da, rows, x_axis, y_axis, gauge, fixed):
-    """(values[y, x], x values, y values): W* of the runs in ``rows`` matching ``fixed``."""
+    """(values[y, x], dry[y, x], x values, y values): W* of the runs in ``rows`` matching
+    ``fixed``, and how many of the series behind each cell are dry throughout (RunAgreement.dry)."""
     xv, yv = list(da[x_axis].values), list(da[y_axis].values)
     acc = [[[] for _ in xv] for _ in yv]
-    for params, ws in rows:
+    dry = np.zeros((len(yv), len(xv)), int)
+    for params, ws, dry_gauges in rows:
         if not matches(params, fixed, da.attrs):
             continue
-        vals = list(ws.values()) if gauge is None else [ws[gauge]] if gauge in ws else []
+        names = list(ws) if gauge is None else [gauge] if gauge in ws else []
+        vals = [ws[g] for g in names]
         if vals and np.isfinite(vals).any():
-            acc[yv.index(params[y_axis])][xv.index(params[x_axis])].append(np.nanmean(vals))
+            i, j = yv.index(params[y_axis]), xv.index(params[x_axis])
+            acc[i][j].append(np.nanmean(vals))
+            dry[i, j] += sum(1 for g in names if g in dry_gauges and np.isfinite(ws[g]))
     values = np.array([[np.mean(c) if c else np.nan for c in row] for row in acc])
-    return values, xv, yv
+    return values, dry, xv, yv
 
 
 def _grid_description(gauge, ref_desc: str, others: Sequence[str], fixed: Mapping,
@@ -112,13 +130,13 @@ def wstar_heatmap_figure(levels, x_axis: str, y_axis: str, obs=None, gauge=None,
     fixed = dict(fixed or {})
     rows, _, ref_desc = wstar_per_run(da, obs, window, data_dir, reference)
     hidden = [a for a in run_axes(da) if a not in (x_axis, y_axis) and a not in fixed]
-    panels = _panel_values(da, [params for params, _ in rows], hidden)
+    panels = _panel_values(da, [row.params for row in rows], hidden)
     grids = [_grid_from_rows(da, rows, x_axis, y_axis, gauge, {**fixed, **p}) for p in panels]
     fig = Figure(figsize=(3.2 * len(grids) + 1.4, 4.0), layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(grids), sharey=True, squeeze=False)).ravel()
     vmin = _heatmap_vmin([g[0] for g in grids])
-    for ax, panel, (values, xv, yv) in zip(axes, panels, grids):
-        im = _draw_heatmap(ax, values, xv, yv, vmin)
+    for ax, panel, (values, dry, xv, yv) in zip(axes, panels, grids):
+        im = _draw_heatmap(ax, values, dry, xv, yv, vmin)
         ax.set_xlabel(axis_label(x_axis))
         ax.set_title("\n".join(f"{k} = {v}" for k, v in panel.items()) or "W*",
                      fontsize=TITLE_SIZE)
@@ -126,8 +144,10 @@ def wstar_heatmap_figure(levels, x_axis: str, y_axis: str, obs=None, gauge=None,
     fig.colorbar(im, ax=list(axes), label="W* [-]")
     fig.suptitle("index of agreement W* (paper eq. 17) of the water levels", fontsize=TITLE_SIZE)
     others = [a for a in run_axes(da) if a not in (x_axis, y_axis)]
+    dry_note = (" \"k dry\": k of the gauge series behind the cell are constant (dry) over the window,"
+                " so that their W* is set by the reference alone." if any(g[1].any() for g in grids) else "")
     add_caption(fig, _grid_description(gauge, ref_desc, others, fixed, list(panels[0]))
-                + ". n/a: no run.")
+                + ". n/a: no run." + dry_note)
     return fig
 
 
@@ -161,15 +181,15 @@ def _heatmap_vmin(grids) -> float:
     return max(0.0, np.floor(min(finite.min(), 0.9) * 20) / 20) if finite.size else 0.0
 
 
-def _draw_heatmap(ax, values, xv, yv, vmin):
+def _draw_heatmap(ax, values, dry, xv, yv, vmin):
     im = ax.imshow(np.ma.masked_invalid(values), origin="lower", cmap="viridis", vmin=vmin,
                    vmax=1.0, aspect="auto")
     for i in range(len(yv)):
         for j in range(len(xv)):
             v = values[i, j]
             dark = np.isfinite(v) and v < vmin + 0.6 * (1 - vmin)
-            ax.text(j, i, "n/a" if np.isnan(v) else f"{v:.3f}", ha="center", va="center",
-                    fontsize=7, color="w" if dark else "k")
+            text = "n/a" if np.isnan(v) else f"{v:.3f}" + (f"\n({dry[i, j]} dry)" if dry[i, j] else "")
+            ax.text(j, i, text, ha="center", va="center", fontsize=7, color="w" if dark else "k")
     ax.set_xticks(range(len(xv)), [str(v) for v in xv])
     ax.set_yticks(range(len(yv)), [str(v) for v in yv])
     return im
@@ -185,8 +205,8 @@ def convergence_figure(levels, obs=None, window=None, data_dir=None, reference=N
     """
     da = as_dataarray(levels, "water_level")
     rows, ref_params, ref_desc = wstar_per_run(da, obs, window, data_dir, reference)
-    rows = [(p, ws) for p, ws in rows if p != ref_params]
-    gauges = list(rows[0][1]) if rows else []
+    rows = [row for row in rows if row.params != ref_params]
+    gauges = list(rows[0].wstar) if rows else []
     if not gauges:
         raise ValueError("no run to compare with the reference (convergence figure needs two)")
     others = [a for a in run_axes(da) if a not in ("n_p", "dp")]
@@ -208,19 +228,26 @@ def convergence_figure(levels, obs=None, window=None, data_dir=None, reference=N
     axes[0].legend(fontsize=6)
     fig.suptitle("index of agreement W* of the water levels against resolution",
                  fontsize=TITLE_SIZE)
-    add_caption(fig, f"W* (paper eq. 17) vs {ref_desc}; the reference run itself is not drawn.")
+    dry_note = (" Open markers: the run's level is constant (dry) over the whole window at that gauge,"
+                " so that its W* is set by the reference alone." if any(row.dry for row in rows) else "")
+    add_caption(fig, f"W* (paper eq. 17) vs {ref_desc}; the reference run itself is not drawn." + dry_note)
     return fig
 
 
 def _draw_convergence_panel(ax, gauge: str, lines: Mapping[str, list], s: float) -> None:
-    """One line per group, dp [mm] on x (dp = s / n_p where the run has no dp); a note where no
-    run has a finite W* (a dry gauge)."""
+    """One line per group, dp [mm] on x (dp = s / n_p where the run has no dp), open markers
+    where the run is dry throughout at the gauge; a note where no run has a finite W*."""
     finite = False
     for label, line in lines.items():
-        line = sorted(line, key=lambda pw: -dp_of(pw[0], s))
-        w = [ws[gauge] for _, ws in line]
+        line = sorted(line, key=lambda row: -dp_of(row.params, s))
+        dp_mm = [dp_of(row.params, s) * 1e3 for row in line]
+        w = [row.wstar[gauge] for row in line]
         finite = finite or bool(np.isfinite(w).any())
-        ax.plot([dp_of(p, s) * 1e3 for p, _ in line], w, "o-", ms=3, lw=1.0, label=label)
+        (drawn,) = ax.plot(dp_mm, w, "o-", ms=3, lw=1.0, label=label)
+        dry = [k for k, row in enumerate(line) if gauge in row.dry]
+        if dry:   # a scatter, not a line: the lines stay one per group
+            ax.scatter([dp_mm[k] for k in dry], [w[k] for k in dry], s=16, facecolors="white",
+                       edgecolors=drawn.get_color(), linewidths=1.0, zorder=3)
     if not finite:
         ax.text(0.5, 0.5, "no finite W*\n(gauge dry in the window?)", transform=ax.transAxes,
                 ha="center", va="center", fontsize=7, color="0.4")
@@ -230,11 +257,11 @@ def _draw_convergence_panel(ax, gauge: str, lines: Mapping[str, list], s: float)
 
 
 def _lines_by(rows, axes: Sequence[str]) -> dict[str, list]:
-    """Runs grouped by their values of ``axes``: {label: [(params, W* per gauge), ...]}."""
+    """Runs grouped by their values of ``axes``: {label: [RunAgreement, ...]}."""
     groups: dict[str, list] = {}
-    for params, ws in rows:
-        label = run_label({a: params[a] for a in axes if a in params}) if axes else "runs"
-        groups.setdefault(label, []).append((params, ws))
+    for row in rows:
+        label = run_label({a: row.params[a] for a in axes if a in row.params}) if axes else "runs"
+        groups.setdefault(label, []).append(row)
     return groups
 
 

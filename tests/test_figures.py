@@ -255,7 +255,7 @@ def test_heatmap_averages_no_two_settings_into_one_cell(make_levels, make_obs):
     rows, *_ = wstar_figures.wstar_per_run(lv, obs=obs)
     for ax, (slip, nopen) in zip(panels, (("vel0", 0), ("noslip", 1))):
         shown = np.ma.filled(ax.images[0].get_array(), np.nan)
-        for params, ws in rows:
+        for params, ws, _ in rows:
             if params["slip"] == slip and params["nopen"] == nopen:
                 cell = shown[axes["bc"].index(params["bc"]), axes["n_p"].index(params["n_p"])]
                 assert cell == pytest.approx(ws["P1"])
@@ -276,7 +276,7 @@ def test_convergence_figure_lines_per_kappa_and_bc(make_levels, make_obs):
     dbc = next(ln for ln in lines if ln.get_label() == "kappa=1.2, bc=dbc")
     np.testing.assert_allclose(dbc.get_xdata(), [5.0, 10.0 / 3.0, 2.5])  # dp [mm], coarse first
     rows, _, _ = wstar_figures.wstar_per_run(lv, obs)
-    want = [ws["P2"] for p, ws in rows if p["kappa"] == 1.2 and p["bc"] == "dbc"]
+    want = [ws["P2"] for p, ws, _ in rows if p["kappa"] == 1.2 and p["bc"] == "dbc"]
     np.testing.assert_allclose(dbc.get_ydata(), want)
     mdbc = next(ln for ln in lines if ln.get_label() == "kappa=1.0, bc=mdbc")
     assert len(mdbc.get_xdata()) == 2  # n_p = 2 with mDBC does not exist
@@ -290,6 +290,35 @@ def test_convergence_figure_leaves_out_the_reference_run(make_levels):
     assert len(by_label["bc=mdbc"].get_xdata()) == 1   # n_p = 3, mdbc is the reference
     assert len(by_label["bc=dbc"].get_xdata()) == 2
     assert not any(np.isclose(ln.get_ydata(), 1.0).any() for ln in ax.get_lines())
+
+
+def test_a_run_dry_throughout_is_marked_in_the_convergence_figure_and_heat_map(make_levels, make_obs):
+    """A run whose level is 0 m over the whole window at a gauge still has a W*, fixed by the
+    measurement alone: 1 - N mean(o) / (N mean(o) + sum|o - mean(o)|). Both W* figures must
+    say which points and cells hold such a series, and no other."""
+    lv = make_levels(axes={"n_p": [2, 3], "bc": ["mdbc", "dbc"]}, gauges=("P1", "P2"))
+    lv.water_level.loc[{"n_p": 2, "bc": "dbc", "gauge": "P2"}] = 0.0   # dry throughout
+    obs = make_obs(gauges=("P1", "P2"))
+    o = obs.water_level.sel(gauge="P2").values
+    set_by_obs = 1 - o.sum() / (o.size * o.mean() + np.abs(o - o.mean()).sum())
+    fig = wstar_figures.convergence_figure(lv, obs=obs)
+    p1, p2 = [ax for ax in fig.axes if ax.get_visible()]
+    assert not p1.collections                       # P1: no run dry, no open marker
+    (opened,) = p2.collections
+    dp_mm = 10.0 / 2    # n_p = 2: dp = s / n_p with s = 0.01 m
+    np.testing.assert_allclose(opened.get_offsets(), [[dp_mm, set_by_obs]], rtol=1e-9)
+    assert tuple(opened.get_facecolors()[0]) == (1.0, 1.0, 1.0, 1.0)
+    assert "Open markers" in fig.texts[-1].get_text()
+
+    heat = wstar_figures.wstar_heatmap_figure(lv, "n_p", "bc", obs=obs)
+    (ax,) = heatmap_panels(heat)
+    texts = {(round(t.get_position()[0]), round(t.get_position()[1])): t.get_text() for t in ax.texts}
+    assert texts[(0, 1)].endswith("(1 dry)")        # n_p = 2 (column 0), bc = dbc (row 1)
+    assert sum("dry" in t for t in texts.values()) == 1
+    assert "k dry" in heat.texts[-1].get_text()
+    clean = wstar_figures.convergence_figure(make_levels(axes={"n_p": [2, 3], "bc": ["mdbc", "dbc"]},
+                                                         gauges=("P1",)), obs=obs)
+    assert "Open markers" not in clean.texts[-1].get_text()
 
 
 def synthetic_diagnostics(make_levels):
