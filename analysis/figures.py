@@ -27,7 +27,7 @@ from matplotlib.figure import Figure
 from ._atomic import atomic_savefig
 from .metrics import centred_mean, local_error, to_common_time_base
 from .reference import preload, resolve_reference
-from .runs import as_dataarray, iter_runs, matches, run_axes, run_label
+from .runs import as_dataarray, finest_run, iter_runs, matches, run_axes, run_label
 
 DPI = 300
 RHO0 = 1000.0  # reference water density [kg/m^3] (docs/physics.md section 1)
@@ -118,9 +118,31 @@ def _legend_reference_first(ax) -> None:
 
 def _figure_legend(fig: Figure, ax) -> None:
     """One legend for all panels, right of them (constrained layout makes room): inside a
-    panel it hid the data it names."""
+    panel it hid the data it names. The reference (measured, or the reference run) first."""
     handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, fontsize=6, loc="outside right upper")
+    first = [k for k, h in enumerate(handles) if h.get_zorder() == REFERENCE_ZORDER]
+    order = first + [k for k in range(len(handles)) if k not in first]
+    fig.legend([handles[k] for k in order], [labels[k] for k in order], fontsize=6,
+               loc="outside right upper")
+
+
+def _reference_run(da, reference) -> tuple[dict | None, str]:
+    """The run the levels' metrics and figures compare with when there are no measurements
+    (:func:`analysis.runs.finest_run` with ``reference``, config ``analysis.reference``): its
+    parameters and the caption's words for it; (None, "") with fewer than two runs."""
+    if len(list(iter_runs(da))) < 2:
+        return None, ""
+    params, _, desc = finest_run(da, reference)
+    return params, f" Black: the reference run, the {desc}, drawn over the others."
+
+
+def _draw_run(ax, s, params, ref_params):
+    """One run's series; the reference run in black over the others, labelled as such."""
+    if ref_params is not None and params == ref_params:
+        ax.plot(s["time"], s, color="k", lw=1.2, label=f"reference: {run_label(params)}",
+                zorder=REFERENCE_ZORDER)
+    else:
+        ax.plot(s["time"], s, lw=0.9, label=run_label(params))
 
 
 def save_level_figures(levels, out_dir, obs=None, runs=None, window=None, gauges=None,
@@ -156,7 +178,8 @@ def _as_drawn(series, width):
 
 
 def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, window=None,
-                    rho=RHO0, g=GRAVITY, variable="pressure", mean_width=None) -> Figure:
+                    rho=RHO0, g=GRAVITY, variable="pressure", mean_width=None,
+                    reference=None) -> Figure:
     """Probe pressures vs time for several runs (paper Fig 11), one panel per probe.
 
     ``variable``: the reading drawn, ``pressure`` (fluid) or ``wall_pressure`` (wall); a caption
@@ -164,7 +187,9 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     None. With ``h_still`` [m] a dashed line marks the hydrostatic stillness pressure
     rho g (h_still - z) (0 where z > h_still), z = ``probe_z``. With ``mean_width`` [s] every
     series, measured and simulated, is drawn as its centred moving mean (as the metrics compare
-    them with ``analysis.pressure_mean``), and the caption says so.
+    them with ``analysis.pressure_mean``), and the caption says so. Without measured pressures
+    the reference run (:func:`_reference_run`; ``reference``: config ``analysis.reference``) is
+    drawn in black over the others.
     """
     if variable not in READINGS:
         raise ValueError(f"variable={variable!r} is not a probe reading: use one of "
@@ -177,14 +202,14 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     fig = Figure(figsize=(9.0, 2.2 * nrow + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(nrow, ncol, sharex=True, squeeze=False)).ravel()
     run_list = _runs(da, runs)
+    ref_params, ref_note = _reference_run(da, reference) if ref is None else (None, "")
     for ax, name in zip(axes, names):
         if ref is not None and name in [str(p) for p in ref["probe"].values]:
             r = _as_drawn(ref.sel(probe=name), mean_width)
             ax.plot(r[_tdim(r)], r, color="k", lw=0.8, label="measured",
                     zorder=REFERENCE_ZORDER)
         for params, run in run_list:
-            s = _as_drawn(run.sel(probe=name), mean_width)
-            ax.plot(s["time"], s, lw=0.9, label=run_label(params))
+            _draw_run(ax, _as_drawn(run.sel(probe=name), mean_width), params, ref_params)
         if h_still is not None:
             if "probe_z" not in da.coords:
                 raise ValueError("h_still given but the pressure data have no probe_z coordinate")
@@ -201,26 +226,29 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     _figure_legend(fig, axes[0])
     averaged = (f" Every series is drawn as its centred {mean_width:g} s moving mean "
                 "(analysis.pressure_mean), as the metrics compare them." if mean_width else "")
-    add_caption(fig, READINGS[variable] + averaged)
+    add_caption(fig, READINGS[variable] + averaged + ref_note)
     return fig
 
 
-def force_figure(forces, runs=None, window=None) -> Figure:
-    """Total fluid force on the obstacle, x/y/z components, for several runs (paper Fig 12)."""
+def force_figure(forces, runs=None, window=None, reference=None) -> Figure:
+    """Total fluid force on the obstacle, x/y/z components, for several runs (paper Fig 12);
+    the reference run (:func:`_reference_run`) in black over the others."""
     da = as_dataarray(forces, "force")
+    ref_params, ref_note = _reference_run(da, reference)
     comps = [str(c) for c in da["component"].values]
     fig = Figure(figsize=(9.0, 1.9 * len(comps) + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(len(comps), 1, sharex=True, squeeze=False)).ravel()
     for params, run in _runs(da, runs):
         for ax, c in zip(axes, comps):
-            s = run.sel(component=c)
-            ax.plot(s["time"], s, lw=0.9, label=run_label(params))
+            _draw_run(ax, run.sel(component=c), params, ref_params)
     for ax, c in zip(axes, comps):
         ax.set_ylabel(f"$F_{c}$ [N]")
         _xlim(ax, window)
     axes[-1].set_xlabel("time [s]")
     _figure_legend(fig, axes[0])
     axes[0].set_title("total force of the fluid on the obstacle", fontsize=8)
+    if ref_note:
+        add_caption(fig, ref_note.strip())
     return fig
 
 

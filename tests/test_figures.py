@@ -103,9 +103,9 @@ def test_titles_fit_in_the_figure(make_levels, make_obs):
     for variable in ("pressure", "wall_pressure"):   # the caption names the reading
         assert_texts_inside_and_caption_clear(figures.pressure_figure(both, variable=variable))
     force = sweep_of(make_levels, "force", "component", ("x", "y", "z"), "N")
-    for fig in (figures.force_figure(force),
-                figures.diagnostics_figure(synthetic_diagnostics(make_levels))):
-        assert_texts_inside_and_caption_clear(fig, caption=False)
+    assert_texts_inside_and_caption_clear(figures.force_figure(force))   # names the reference run
+    assert_texts_inside_and_caption_clear(figures.diagnostics_figure(synthetic_diagnostics(make_levels)),
+                                          caption=False)
 
 
 def test_save_level_figures_png_300_dpi(make_levels, make_obs, tmp_path):
@@ -131,6 +131,28 @@ def test_legends_stand_beside_the_panels_not_on_the_data(make_levels, make_obs):
     fig = figures.pressure_figure(da)
     assert len(fig.legends) == 1 and not _overlaps_a_panel(fig, fig.legends[0])
     assert len(fig.legends[0].get_texts()) == len(list(iter_runs(da)))
+
+
+def test_pressure_and_force_figures_draw_the_reference_run_in_black_on_top(make_levels, make_obs):
+    """Without measured pressures the runs are compared with a reference run (the levels
+    figures draw it black, on top); the pressure and force figures must show the same run so,
+    once, named first in the legend, and follow analysis.reference."""
+    pressure = sweep_of(make_levels, "pressure", "probe", ("A", "B"), "Pa")
+    force = sweep_of(make_levels, "force", "component", ("x", "y", "z"), "N")
+    for reference, want in ((None, "n_p=3 (dp=3.33 mm), bc=mdbc"), ({"bc": "dbc"}, "n_p=3 (dp=3.33 mm), bc=dbc")):
+        for fig in (figures.pressure_figure(pressure, reference=reference),
+                    figures.force_figure(force, reference=reference)):
+            for ax in [a for a in fig.axes if a.get_visible()]:
+                black = [ln for ln in ax.get_lines() if ln.get_color() == "k"]
+                assert [ln.get_label() for ln in black] == [f"reference: {want}"]
+                assert black[0].get_zorder() > max(ln.get_zorder() for ln in ax.get_lines() if ln is not black[0])
+                assert len(ax.get_lines()) == len(list(iter_runs(pressure)))   # every run once
+            assert fig.legends[0].get_texts()[0].get_text() == f"reference: {want}"
+            assert "Black: the reference run" in fig.texts[-1].get_text()
+    measured = make_obs(gauges=("A", "B")).rename({"water_level": "pressure", "gauge": "probe"})
+    fig = figures.pressure_figure(pressure, obs=measured)
+    labels = [ln.get_label() for ln in fig.axes[0].get_lines() if ln.get_color() == "k"]
+    assert labels == ["measured"]   # measured data are the reference: no run drawn as one
 
 
 def test_pressure_figure_with_hydrostatic_line(make_levels):

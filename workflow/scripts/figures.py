@@ -53,8 +53,10 @@ def _level_pressure_force(smk, F, obs, window, data_dir, log) -> None:
     for variable, path in (("pressure", out.pressure), ("wall_pressure", out.pressure_wall)):
         paths.append(F.save_pressure_figure(smk.input.pressures, path, obs=p_obs, variable=variable,
                                             h_still=p.get("h_still"), window=window,
-                                            mean_width=pressure_mean_or_none(p)))
-    paths.append(F.save_force_figure(smk.input.forces, out.force, window=window))
+                                            mean_width=pressure_mean_or_none(p),
+                                            reference=reference_or_none(p)))
+    paths.append(F.save_force_figure(smk.input.forces, out.force, window=window,
+                                     reference=reference_or_none(p)))
     log.info("wrote %s", ", ".join(str(x) for x in paths))
 
 
