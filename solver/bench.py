@@ -56,6 +56,13 @@ BENCH_CASES = {
     "capasso_np2": BenchCase("capasso2021.yaml", ("dp=0.005",), "steps", 10,
                              doc="the paper's case at its coarsest sweep resolution n_p = 2 (dp = 5 mm)"),
     "hydrostatic": BenchCase("hydrostatic.yaml", (), "steps", 200, doc="still water in a small tank"),
+    "capasso_ref_impact": BenchCase("capasso2021.yaml", ("dp=0.0125", "kappa=1.2", "bc=mdbc", "mdbc_slip=noslip",
+                                                         "mdbc_no_penetration=true", "gate.thicken=true",
+                                                         "walls.0.thicken=true", "walls.1.thicken=true"),
+                                    "from", 200, start=0.5,
+                                    doc="the default sweep's reference run (n_p 0.8, kappa 1.2, mDBC2 with "
+                                        "no-penetration, thickened wall and gate) from t = 0.5 s, after the "
+                                        "impact on the obstacle (state cached once)", default=False),
     "capasso_np4_mdbc": BenchCase("capasso2021.yaml", ("dp=0.0025", "kappa=1.2", "bc=mdbc"), "steps", 50,
                                   doc="the paper's finest run (n_p = 4, dp = 2.5 mm, kappa 1.2, mDBC): "
                                       "memory and time per step at full size", default=False),
