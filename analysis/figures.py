@@ -27,7 +27,8 @@ from matplotlib.figure import Figure
 from ._atomic import atomic_savefig
 from .metrics import centred_mean, local_error, to_common_time_base
 from .reference import preload, resolve_reference
-from .runs import as_dataarray, finest_run, iter_runs, matches, run_axes, run_label
+from .run_styles import run_styles
+from .runs import as_dataarray, finest_run, iter_runs, matches, run_axes, run_label, wall_thickness
 
 DPI = 300
 RHO0 = 1000.0  # reference water density [kg/m^3] (docs/physics.md section 1)
@@ -41,6 +42,13 @@ def _runs(da, runs: Sequence[Mapping] | None):
     """Existing runs of ``da`` matching any spec in ``runs`` (all runs if None)."""
     return [(p, r) for p, r in iter_runs(da)
             if runs is None or any(matches(p, s, da.attrs) for s in runs)]
+
+
+def _styles(da) -> dict[str, dict]:
+    """Each run's line style (:func:`analysis.run_styles.run_styles`) by its label, from every run
+    of ``da``, so that a run looks the same in every figure of the sweep."""
+    params = [p for p, _ in iter_runs(da)]
+    return dict(zip((run_label(p) for p in params), run_styles(params, wall_thickness(da.attrs))))
 
 
 def _tdim(da) -> str:
@@ -83,15 +91,16 @@ def levels_figure(levels, gauge: str, obs=None, runs=None, window=None, data_dir
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=[2.2, 1.0])
     has_ref = gauge in [str(g) for g in ref["gauge"].values]
     r = ref.sel(gauge=gauge) if has_ref else None
+    styles = _styles(da)
     for params, run in _runs(da, runs):
         if params == ref_params:
             continue
         s = run.sel(gauge=gauge)
-        (line,) = top.plot(s["time"], s, lw=1.0, label=run_label(params))
+        (line,) = top.plot(s["time"], s, lw=1.0, label=run_label(params), **styles[run_label(params)])
         if has_ref:
             t, si, oi = to_common_time_base(s["time"].values, s.values, r[_tdim(r)].values,
                                             r.values, window)
-            bottom.plot(t, local_error(si, oi), lw=0.8, color=line.get_color())
+            bottom.plot(t, local_error(si, oi), lw=0.8, color=line.get_color(), linestyle=line.get_linestyle())
     if has_ref:
         ref_label = "measured" if ref_params is None else f"reference: {run_label(ref_params)}"
         top.plot(r[_tdim(r)], r, color="k", lw=1.4, label=ref_label, zorder=REFERENCE_ZORDER)
@@ -136,13 +145,14 @@ def _reference_run(da, reference) -> tuple[dict | None, str]:
     return params, f" Black: the reference run, the {desc}, drawn over the others."
 
 
-def _draw_run(ax, s, params, ref_params):
-    """One run's series; the reference run in black over the others, labelled as such."""
+def _draw_run(ax, s, params, ref_params, styles):
+    """One run's series in its style (``styles``: :func:`_styles`); the reference run in black
+    over the others, labelled as such."""
     if ref_params is not None and params == ref_params:
         ax.plot(s["time"], s, color="k", lw=1.2, label=f"reference: {run_label(params)}",
                 zorder=REFERENCE_ZORDER)
     else:
-        ax.plot(s["time"], s, lw=0.9, label=run_label(params))
+        ax.plot(s["time"], s, lw=0.9, label=run_label(params), **styles[run_label(params)])
 
 
 def save_level_figures(levels, out_dir, obs=None, runs=None, window=None, gauges=None,
@@ -203,13 +213,14 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     axes = np.atleast_1d(fig.subplots(nrow, ncol, sharex=True, squeeze=False)).ravel()
     run_list = _runs(da, runs)
     ref_params, ref_note = _reference_run(da, reference) if ref is None else (None, "")
+    styles = _styles(da)
     for ax, name in zip(axes, names):
         if ref is not None and name in [str(p) for p in ref["probe"].values]:
             r = _as_drawn(ref.sel(probe=name), mean_width)
             ax.plot(r[_tdim(r)], r, color="k", lw=0.8, label="measured",
                     zorder=REFERENCE_ZORDER)
         for params, run in run_list:
-            _draw_run(ax, _as_drawn(run.sel(probe=name), mean_width), params, ref_params)
+            _draw_run(ax, _as_drawn(run.sel(probe=name), mean_width), params, ref_params, styles)
         if h_still is not None:
             if "probe_z" not in da.coords:
                 raise ValueError("h_still given but the pressure data have no probe_z coordinate")
@@ -235,12 +246,13 @@ def force_figure(forces, runs=None, window=None, reference=None) -> Figure:
     the reference run (:func:`_reference_run`) in black over the others."""
     da = as_dataarray(forces, "force")
     ref_params, ref_note = _reference_run(da, reference)
+    styles = _styles(da)
     comps = [str(c) for c in da["component"].values]
     fig = Figure(figsize=(9.0, 1.9 * len(comps) + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(len(comps), 1, sharex=True, squeeze=False)).ravel()
     for params, run in _runs(da, runs):
         for ax, c in zip(axes, comps):
-            _draw_run(ax, run.sel(component=c), params, ref_params)
+            _draw_run(ax, run.sel(component=c), params, ref_params, styles)
     for ax, c in zip(axes, comps):
         ax.set_ylabel(f"$F_{c}$ [N]")
         _xlim(ax, window)
@@ -252,6 +264,7 @@ def force_figure(forces, runs=None, window=None, reference=None) -> Figure:
     return fig
 
 
+HATCHES = {"--": "///", ":": "...", "-.": "xx"}   # bar hatch per line dash pattern (solid: none)
 # (variable, panel title, y label) of the diagnostics figure's time series
 DIAGNOSTIC_SERIES = (("fluid_mass", "fluid mass", "fluid mass [kg]"),
                      ("kinetic_energy", "kinetic energy", "kinetic energy [J]"),
@@ -280,6 +293,7 @@ def diagnostics_figure(diagnostics) -> Figure:
     fig = Figure(figsize=(10.5, 6.5), layout="constrained")
     axes = fig.subplots(2, 3).ravel()
     runs = list(iter_runs(ds["fluid_mass"]))
+    styles = run_styles([p for p, _ in runs], wall_thickness(ds.attrs))
     for ax, (var, title, ylabel) in zip(axes, DIAGNOSTIC_SERIES):
         ax.set_title(title, fontsize=TITLE_SIZE)
         ax.set(xlabel="time [s]", ylabel=ylabel)
@@ -288,11 +302,13 @@ def diagnostics_figure(diagnostics) -> Figure:
             continue
         for k, (params, _) in enumerate(runs):
             s = _diagnostic_series(ds, var, params)
-            ax.plot(s["time"], s, lw=0.9, color=f"C{k % 10}", label=run_label(params))
+            ax.plot(s["time"], s, lw=0.9, label=run_label(params), **styles[k])
     axes[2].set_yscale("log")
     _mass_axis(axes[0])
     wall = [float(_select(ds["wall_time_s"], p)) for p, _ in runs]
-    axes[5].barh(range(len(runs)), wall, color=[f"C{k % 10}" for k in range(len(runs))])
+    bars = axes[5].barh(range(len(runs)), wall, color=[st["color"] for st in styles])
+    for bar, st in zip(bars, styles):      # the lines' dash pattern as a hatch
+        bar.set_hatch(HATCHES.get(st["linestyle"]))
     axes[5].set_yticks(range(len(runs)), [str(k + 1) for k in range(len(runs))], fontsize=6)
     axes[5].invert_yaxis()
     axes[5].set(xlabel="wall time [s]", ylabel="run (legend order)")

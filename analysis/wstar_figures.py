@@ -20,6 +20,7 @@ from ._atomic import atomic_savefig
 from .figures import DPI, TITLE_SIZE, _tdim, add_caption
 from .metrics import to_common_time_base, willmott_index
 from .reference import resolve_reference
+from .run_styles import run_styles
 from .runs import as_dataarray, dp_of, is_constant, iter_runs, matches, run_axes, run_label, wall_thickness
 
 PANEL_AXIS = "bc"  # with more hidden combinations than MAX_PANELS, one panel per value of this axis
@@ -215,8 +216,11 @@ def convergence_figure(levels, obs=None, window=None, data_dir=None, reference=N
     fig = Figure(figsize=(3.0 * ncol + 0.6, 2.6 * nrow + 0.8), layout="constrained")
     axes = np.atleast_1d(fig.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False)).ravel()
     s = wall_thickness(da.attrs)
+    lines = _lines_by(rows, others)
+    groups = [{a: line[0].params[a] for a in others if a in line[0].params} for line in lines.values()]
+    styles = dict(zip(lines, run_styles(groups, s)))     # bc's colour family, kappa's dashes
     for ax, gauge in zip(axes, gauges):
-        _draw_convergence_panel(ax, gauge, _lines_by(rows, others), s)
+        _draw_convergence_panel(ax, gauge, lines, s, styles)
     axes[0].invert_xaxis()   # shared x: finer resolution to the right in every panel
     for ax in axes[len(gauges):]:
         ax.set_visible(False)
@@ -234,7 +238,7 @@ def convergence_figure(levels, obs=None, window=None, data_dir=None, reference=N
     return fig
 
 
-def _draw_convergence_panel(ax, gauge: str, lines: Mapping[str, list], s: float) -> None:
+def _draw_convergence_panel(ax, gauge: str, lines: Mapping[str, list], s: float, styles: Mapping[str, dict]) -> None:
     """One line per group, dp [mm] on x (dp = s / n_p where the run has no dp), open markers
     where the run is dry throughout at the gauge; a note where no run has a finite W*."""
     finite = False
@@ -243,7 +247,7 @@ def _draw_convergence_panel(ax, gauge: str, lines: Mapping[str, list], s: float)
         dp_mm = [dp_of(row.params, s) * 1e3 for row in line]
         w = [row.wstar[gauge] for row in line]
         finite = finite or bool(np.isfinite(w).any())
-        (drawn,) = ax.plot(dp_mm, w, "o-", ms=3, lw=1.0, label=label)
+        (drawn,) = ax.plot(dp_mm, w, marker="o", ms=3, lw=1.0, label=label, **styles[label])
         dry = [k for k, row in enumerate(line) if gauge in row.dry]
         if dry:   # a scatter, not a line: the lines stay one per group
             ax.scatter([dp_mm[k] for k in dry], [w[k] for k in dry], s=16, facecolors="white",
