@@ -19,6 +19,9 @@ from .runs import DEFAULT_S, dp_of
 
 FAMILY_AXIS = "bc"
 FAMILIES = ("Blues", "Oranges", "Greens", "Purples", "Reds", "Greys")   # matplotlib colour maps
+# the shipped treatments keep their family in every preset (the paper's DBC label `dbc` is blue
+# in the Capasso and the SPHERIC sweeps alike); other values take the families left, in order
+KNOWN_FAMILIES = {"dbc": "Blues", "mdbc": "Oranges", "dbc_all": "Greens"}
 DASHES = ("-", "--", ":", "-.")
 SHADES = (0.5, 0.95)           # where in the colour map the coarsest and the finest run lie
 RESOLUTION_AXES = ("n_p", "dp")
@@ -27,7 +30,7 @@ RESOLUTION_AXES = ("n_p", "dp")
 def run_styles(params_list: Sequence[Mapping[str, Any]], s: float = DEFAULT_S) -> list[dict]:
     """``color`` and ``linestyle`` for each run of ``params_list`` (its order).
 
-    Family: the value of ``bc`` (all one family without that axis). Shade: the run's dp
+    Family: the value of ``bc`` (KNOWN_FAMILIES; all one family without that axis). Shade: the run's dp
     (:func:`analysis.runs.dp_of`, s [m]) among the dp of its family, coarse light to fine dark;
     without a resolution axis, the runs' order within the family. Dashes: the combination of the
     remaining axes.
@@ -35,14 +38,17 @@ def run_styles(params_list: Sequence[Mapping[str, Any]], s: float = DEFAULT_S) -
     families = _distinct(p.get(FAMILY_AXIS) for p in params_list)
     others = [_rest(p) for p in params_list]
     dashes = _distinct(others)
-    if len(families) > len(FAMILIES) or len(dashes) > len(DASHES):
+    spare = [f for f in FAMILIES if f not in KNOWN_FAMILIES.values()]
+    unknown = [f for f in families if f not in KNOWN_FAMILIES]
+    if len(unknown) > len(spare) or len(dashes) > len(DASHES):
         return [{"color": f"C{k % 10}", "linestyle": "-"} for k in range(len(params_list))]
+    family_maps = {**KNOWN_FAMILIES, **dict(zip(unknown, spare))}
     styles = []
     for k, params in enumerate(params_list):
         family = params.get(FAMILY_AXIS)
         members = [q for q in params_list if q.get(FAMILY_AXIS) == family]
         shade = _shade(params, members, s, members.index(params))
-        styles.append({"color": colormaps[FAMILIES[families.index(family)]](shade),
+        styles.append({"color": colormaps[family_maps[family]](shade),
                        "linestyle": DASHES[dashes.index(others[k])]})
     return styles
 

@@ -36,6 +36,19 @@ def test_colour_family_per_bc_darker_when_finer_dash_per_kappa():
     assert len({(to_rgb(st["color"]), st["linestyle"]) for st in styles.values()}) == len(grid)   # all distinct
 
 
+def test_a_treatment_keeps_its_family_whatever_else_the_sweep_holds():
+    """`dbc` is the paper's DBC label in the Capasso and the SPHERIC presets alike: blue in both."""
+    capasso = run_styles([{"bc": "dbc", "n_p": 2}, {"bc": "mdbc", "n_p": 2}])
+    spheric = run_styles([{"bc": "dbc_all", "dp": 0.047}, {"bc": "dbc", "dp": 0.047}, {"bc": "mdbc", "dp": 0.047}])
+    assert to_rgb(capasso[0]["color"]) == to_rgb(spheric[1]["color"])
+    assert to_rgb(capasso[1]["color"]) == to_rgb(spheric[2]["color"])
+    assert len({to_rgb(st["color"]) for st in spheric}) == 3
+    other = run_styles([{"bc": b, "n_p": 2} for b in ("mdbc", "x1", "x2", "x3")])   # three more: the spare families
+    assert len({to_rgb(st["color"]) for st in other}) == 4
+    many = run_styles([{"bc": b, "n_p": 2} for b in ("x1", "x2", "x3", "x4")])      # more than the spares
+    assert [st["color"] for st in many] == ["C0", "C1", "C2", "C3"]
+
+
 def test_too_many_combinations_fall_back_to_the_colour_cycle():
     grid = [{"n_p": 2, "alpha": a} for a in (0.01, 0.02, 0.03, 0.04, 0.05)]   # five dash patterns needed
     assert [st["color"] for st in run_styles(grid)] == ["C0", "C1", "C2", "C3", "C4"]
