@@ -135,13 +135,16 @@ def _figure_legend(fig: Figure, ax) -> None:
                loc="outside right upper")
 
 
-def _reference_run(da, reference) -> tuple[dict | None, str]:
+def _reference_run(da, reference, drawn) -> tuple[dict | None, str]:
     """The run the levels' metrics and figures compare with when there are no measurements
     (:func:`analysis.runs.finest_run` with ``reference``, config ``analysis.reference``): its
-    parameters and the caption's words for it; (None, "") with fewer than two runs."""
+    parameters and the caption's words for it; (None, "") with fewer than two runs, or when it
+    is not among the ``drawn`` runs' parameters."""
     if len(list(iter_runs(da))) < 2:
         return None, ""
     params, _, desc = finest_run(da, reference)
+    if params not in drawn:
+        return None, ""
     return params, f" Black: the reference run, the {desc}, drawn over the others."
 
 
@@ -212,7 +215,8 @@ def pressure_figure(pressures, obs=None, probes=None, runs=None, h_still=None, w
     fig = Figure(figsize=(9.0, 2.2 * nrow + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(nrow, ncol, sharex=True, squeeze=False)).ravel()
     run_list = _runs(da, runs)
-    ref_params, ref_note = _reference_run(da, reference) if ref is None else (None, "")
+    ref_params, ref_note = (_reference_run(da, reference, [p for p, _ in run_list]) if ref is None
+                            else (None, ""))
     styles = _styles(da)
     for ax, name in zip(axes, names):
         if ref is not None and name in [str(p) for p in ref["probe"].values]:
@@ -245,12 +249,13 @@ def force_figure(forces, runs=None, window=None, reference=None) -> Figure:
     """Total fluid force on the obstacle, x/y/z components, for several runs (paper Fig 12);
     the reference run (:func:`_reference_run`) in black over the others."""
     da = as_dataarray(forces, "force")
-    ref_params, ref_note = _reference_run(da, reference)
+    run_list = _runs(da, runs)
+    ref_params, ref_note = _reference_run(da, reference, [p for p, _ in run_list])
     styles = _styles(da)
     comps = [str(c) for c in da["component"].values]
     fig = Figure(figsize=(9.0, 1.9 * len(comps) + 0.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(len(comps), 1, sharex=True, squeeze=False)).ravel()
-    for params, run in _runs(da, runs):
+    for params, run in run_list:
         for ax, c in zip(axes, comps):
             _draw_run(ax, run.sel(component=c), params, ref_params, styles)
     for ax, c in zip(axes, comps):

@@ -149,6 +149,9 @@ def test_pressure_and_force_figures_draw_the_reference_run_in_black_on_top(make_
                 assert len(ax.get_lines()) == len(list(iter_runs(pressure)))   # every run once
             assert fig.legends[0].get_texts()[0].get_text() == f"reference: {want}"
             assert "Black: the reference run" in fig.texts[-1].get_text()
+    others = figures.pressure_figure(pressure, runs=[{"bc": "dbc"}])     # the reference run not drawn
+    assert not [ln for ln in others.axes[0].get_lines() if ln.get_color() == "k"]
+    assert "Black" not in others.texts[-1].get_text()
     measured = make_obs(gauges=("A", "B")).rename({"water_level": "pressure", "gauge": "probe"})
     fig = figures.pressure_figure(pressure, obs=measured)
     labels = [ln.get_label() for ln in fig.axes[0].get_lines() if ln.get_color() == "k"]
