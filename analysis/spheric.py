@@ -25,6 +25,7 @@ import yaml
 
 from . import experimental
 from .metrics import compare, mean_text
+from .run_styles import run_styles
 from .runs import as_dataarray, iter_runs, run_axes, run_label
 from .tableformat import Table
 
@@ -166,11 +167,12 @@ def wstar_resolution_figure(table: Table, axis: str = "dp"):
     fig = Figure(figsize=(9.0, 6.0), layout="constrained")
     for k, gauge in enumerate(GAUGES):
         ax = fig.add_subplot(2, 2, k + 1)
-        groups = runs.groupby(others, sort=True) if others else [((), runs)]
-        for key, group in groups:
+        groups = list(runs.groupby(others, sort=True)) if others else [((), runs)]
+        styles = run_styles([dict(zip(others, np.atleast_1d(key))) for key, _ in groups])
+        for (key, group), style in zip(groups, styles):
             group = group.sort_values(axis)
             label = ", ".join(f"{o}={v}" for o, v in zip(others, np.atleast_1d(key))) or "runs"
-            ax.plot(group[axis] * 1e3, group[f"{gauge} W*"], "o-", label=label)
+            ax.plot(group[axis] * 1e3, group[f"{gauge} W*"], marker="o", label=label, **style)
         for _, ref in frame[is_ref].iterrows():
             ax.plot(ref[axis] * 1e3, ref[f"{gauge} W*"], "k*", ms=11, label=ref["run"])
         ax.set(title=gauge, xlabel=f"{axis} [mm]", ylabel="W* [-]", ylim=(0.0, 1.0))
