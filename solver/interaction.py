@@ -51,7 +51,7 @@ def _pair_kinematics(xi, yi, zi, vxi, vyi, vzi, b, j, hi, support2, inv_h, k):
 
 
 @njit(cache=True, inline="always")
-def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, dbc_rates, b_term):
+def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, dbc_rates, b_term, local_cbar):
     """The sums (ax, ay, az, drho, visc_dt, count) of particle a[i] over its neighbours b[lo:hi]
     within 2h; count is the number of neighbours.
 
@@ -68,7 +68,9 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, dbc_ra
     are the wall's velocity).  The parity options (parity.py) enter as 0/1 factors of k.
     With ``dbc_rates`` (a compile-time constant; only with ``wall``), each neighbour b also gets its
     DBC density rate from particle a, the pair's other half, written into ``b_term[j]`` (float32
-    scratch; ``_add_fixed_point`` adds it up).
+    scratch; ``_add_fixed_point`` adds it up).  ``local_cbar`` (a compile-time constant): the
+    viscosity's cbar is the pair's mean sound speed (``visc_cbar: local``), else the constant
+    k.cbar_c0, so that the default loop does not load the neighbours' sound speeds.
     """
     support2 = FOUR * k.h * k.h
     inv_h = ONE / k.h
@@ -93,7 +95,7 @@ def _sum_neighbours(i, a, b, lo, hi, k, alpha, ddt_coef, diffusion, wall, dbc_ra
         if wall:
             vdotr = (vxi - b.tvx[j]) * rx + (vyi - b.tvy[j]) * ry + (vzi - b.tvz[j]) * rz
         rho_bar = k.rho0 + HALF * (ei + ej)
-        c_bar = k.cbar_c0 + k.cbar_local * (ci + b.c[j])
+        c_bar = k.cbar_c0 + k.cbar_local * (ci + b.c[j]) if local_cbar else k.cbar_c0
         visc = artificial_viscosity(alpha, k.h, vdotr, inv_d2, c_bar, rho_bar)
         kk = momentum_factor(k.mass, pi, b.p[j], inv_rhoi, inv_rhoj, visc, f)
         sax -= kk * rx
@@ -131,6 +133,10 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out,
     ``dbc_rates``: False where no boundary particle is DBC (all mDBC), which saves those terms
     (measured: a 1.09 x faster fluid loop under mDBC, docs/performance.md item 14).
 
+    The viscosity's cbar is c0 (``visc_cbar: c0``, DualSPHysics' choice): the loop does not load
+    the neighbours' sound speeds (docs/performance.md item 19); ``fluid_rates_local_cbar`` is the
+    same loop for ``visc_cbar: local``.  Two functions rather than a flag, so that a run compiles
+    only the one it uses.
     pos: the float64 fluid state (its x, y, z rows place the stencil exactly as the sort did);
     fluid, bound: float32 views (single.py); k: float32 pair constants; gravity [m/s^2] float64.
     With k.ddt_partial = 1 (DualSPHysics' DDT type 2, parity.ddt_partial) a particle with a
@@ -138,32 +144,58 @@ def fluid_rates(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out,
     Outputs are a plain array: Numba 0.68 silently drops writes inside prange to arrays held in
     a tuple."""
     for i in prange(nf):
-        t = numba.get_thread_id()
-        rows = work[t]
-        b_rate = b_rates[t]
-        b_term = b_terms[t]
-        n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
-        acc = (0.0, 0.0, 0.0, 0.0, 0.0)
-        walls = 0.0
-        for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
-            lo, hi = bstart[rows[r, 0]], bstart[rows[r, 1]]
-            if dbc_rates:       # (two calls with constant flags: two compiled loops, no test per pair)
-                part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, True, b_term)
-                _add_fixed_point(b_term, lo, hi, inv_quantum, b_rate)
-            else:
-                part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, False, b_term)
-            acc = _add_row(acc, part)
-            walls += np.float64(part[5])
-        ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
-        for r in range(n):
-            acc = _add_row(acc, _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, k.alpha,
-                                                ddt_coef, True, False, False, b_term))
-        sax, say, saz, sdrho, vmax = acc
-        out[AX, i] = sax
-        out[AY, i] = say
-        out[AZ, i] = saz - gravity
-        out[DRHO, i] = sdrho
-        out[VISC_DT, i] = vmax
+        _store_rates(out, i, gravity, _particle_rates(i, pos, fluid, bound, fstart, bstart, g, k, work, b_rates,
+                                                      b_terms, inv_quantum, dbc_rates, False))
+
+
+@njit(cache=True, parallel=True, fastmath=True, error_model="numpy")
+def fluid_rates_local_cbar(nf, pos, fluid, bound, fstart, bstart, g, k, gravity, work, out, b_rates, b_terms,
+                           inv_quantum, dbc_rates):
+    """``fluid_rates`` with cbar the pair's mean sound speed (``visc_cbar: local``)."""
+    for i in prange(nf):
+        _store_rates(out, i, gravity, _particle_rates(i, pos, fluid, bound, fstart, bstart, g, k, work, b_rates,
+                                                      b_terms, inv_quantum, dbc_rates, True))
+
+
+@njit(cache=True, inline="always")
+def _store_rates(out, i, gravity, sums):
+    """Particle i's sums (ax, ay, az, drho, visc_dt) into the rows of ``out``, with gravity [m/s^2] in -z."""
+    sax, say, saz, sdrho, vmax = sums
+    out[AX, i] = sax
+    out[AY, i] = say
+    out[AZ, i] = saz - gravity
+    out[DRHO, i] = sdrho
+    out[VISC_DT, i] = vmax
+
+
+@njit(cache=True, inline="always")
+def _particle_rates(i, pos, fluid, bound, fstart, bstart, g, k, work, b_rates, b_terms, inv_quantum, dbc_rates,
+                    local_cbar):
+    """Fluid particle i's sums (ax, ay, az without gravity, drho, visc_dt) over its boundary
+    neighbours, then its fluid neighbours (``fluid_rates``)."""
+    t = numba.get_thread_id()
+    rows = work[t]
+    b_rate = b_rates[t]
+    b_term = b_terms[t]
+    n = neighbour_rows(pos[X, i], pos[Y, i], pos[Z, i], g, rows)
+    acc = (0.0, 0.0, 0.0, 0.0, 0.0)
+    walls = 0.0
+    for r in range(n):      # boundary neighbours first: their count decides fourtakas_partial
+        lo, hi = bstart[rows[r, 0]], bstart[rows[r, 1]]
+        if dbc_rates:       # (two calls with constant flags: two compiled loops, no test per pair)
+            part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, True, b_term,
+                                   local_cbar)
+            _add_fixed_point(b_term, lo, hi, inv_quantum, b_rate)
+        else:
+            part = _sum_neighbours(i, fluid, bound, lo, hi, k, k.alpha_bound, ZERO, False, True, False, b_term,
+                                   local_cbar)
+        acc = _add_row(acc, part)
+        walls += np.float64(part[5])
+    ddt_coef = ZERO if walls > 0.0 and k.ddt_partial > ZERO else k.ddt_coef
+    for r in range(n):
+        acc = _add_row(acc, _sum_neighbours(i, fluid, fluid, fstart[rows[r, 0]], fstart[rows[r, 1]], k, k.alpha,
+                                            ddt_coef, True, False, False, b_term, local_cbar))
+    return acc
 
 
 # the fixed-point range of the boundary density rates: |d rho/dt| up to this many times

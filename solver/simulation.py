@@ -15,7 +15,7 @@ from .defaults import ETA2_FACTOR
 from .derived import Derived, derive
 from .geometry import build_particles, count_inside_solids, geometry_attributes
 from .interaction import (boundary_rate_sums, collect_boundary_rates, count_pairs, fixed_point_quantum, fluid_rates,
-                          row_work)
+                          fluid_rates_local_cbar, row_work)
 from .kernel import alpha_d
 from .mdbc import DET_MIN, find_ghost_stencils, ghost_stencils, mdbc_density, mdbc_work
 from .mdbc2 import FREESLIP, NOSLIP, mdbc2_state, no_penetration_velocities
@@ -222,9 +222,10 @@ class Simulation:
         self._boundary_state(mdbc=not corrector or self.case["mdbc_corrector"])
         t0 = time.perf_counter()
         fluid, bound, g, k = single_view(self.f32), single_view(self.b32), self.grid_args, self.pair_constants32
-        fluid_rates(self.nf, self.fs, fluid, bound, self.fcells.start, self.bcells.start, g, k, self.case["gravity"],
-                    self._rows, self.rates, self._brate_sums, self._brate_terms, np.float32(1.0 / self._rate_quantum),
-                    self.has_dbc)
+        rates = fluid_rates_local_cbar if self.case["visc_cbar"] == "local" else fluid_rates
+        rates(self.nf, self.fs, fluid, bound, self.fcells.start, self.bcells.start, g, k, self.case["gravity"],
+              self._rows, self.rates, self._brate_sums, self._brate_terms, np.float32(1.0 / self._rate_quantum),
+              self.has_dbc)
         t0 = self._clock("fluid_loop", t0)
         if self.has_dbc:     # (all mDBC: the rates stay 0)
             largest = collect_boundary_rates(self._brate_sums, self.nb, self.bi[MODE], self._rate_quantum, self.brates)
