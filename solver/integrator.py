@@ -56,22 +56,30 @@ def correct_fluid(n, s, ax, ay, az, drho, dt):
         s[VZ, i] = vz
 
 
+# The two boundary updates below are written without a branch (every particle's new density is
+# computed, and the mode only selects which one is stored): with ``if mode[i] == 0`` LLVM uses
+# masked vector loads and stores, which on the AMD EPYC (Zen 4) host run about 100 times slower
+# when the mask is empty, as it is for every particle of an all-mDBC run (measured: 2.77 ms
+# against 0.03 ms per call for 64,276 particles; docs/performance.md item 20).
+
 @njit(cache=True, parallel=True)
 def predict_boundary(n, s, mode, drho, dt, rho0):
     """Half-step density update of the DBC particles (mode 0), saving rho^n in row RHO_N."""
     for i in prange(n):
-        s[RHO_N, i] = s[RHO, i]
-        if mode[i] == 0:
-            s[RHO, i] = max(rho0, s[RHO, i] + 0.5 * dt * drho[i])
+        rho = s[RHO, i]
+        updated = max(rho0, rho + 0.5 * dt * drho[i])
+        s[RHO_N, i] = rho
+        s[RHO, i] = updated if mode[i] == 0 else rho
 
 
 @njit(cache=True, parallel=True)
 def correct_boundary(n, s, mode, drho, dt, rho0):
     """Full-step density update of the DBC particles (mode 0; symplectic density rule)."""
     for i in prange(n):
-        if mode[i] == 0:
-            eps = -drho[i] / s[RHO, i] * dt
-            s[RHO, i] = max(rho0, s[RHO_N, i] * (2.0 - eps) / (2.0 + eps))
+        rho = s[RHO, i]
+        eps = -drho[i] / rho * dt
+        updated = max(rho0, s[RHO_N, i] * (2.0 - eps) / (2.0 + eps))
+        s[RHO, i] = updated if mode[i] == 0 else rho
 
 
 @njit(cache=True, parallel=True)

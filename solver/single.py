@@ -116,13 +116,15 @@ def fill_viscous_rows(state, mode, n, mdbc2, tv_rows, on_row, mdbc, out):
     whose state row ``on_row`` is 0 is parked at PARKED_X: DualSPHysics v5.4 gives it mass 0
     (JSphCpu.cpp InteractionForcesFluid, BMODE_MDBC2OFF), which removes it from every fluid sum.
     """
-    for i in prange(n):
-        src = tv_rows if mdbc2 and mode[i] == mdbc else VX
-        out[STVX, i] = state[src, i]
-        out[STVY, i] = state[src + 1, i]
-        out[STVZ, i] = state[src + 2, i]
-        if mdbc2 and mode[i] == mdbc and state[on_row, i] == 0.0:
-            out[SX, i] = PARKED_X
+    for i in prange(n):      # (every row loaded, then selected: no masked loads or stores,
+        #                         which are slow where the mask is empty; integrator.predict_boundary)
+        own = mdbc2 and mode[i] == mdbc
+        tvx, tvy, tvz, on = state[tv_rows, i], state[tv_rows + 1, i], state[tv_rows + 2, i], state[on_row, i]
+        vx, vy, vz, x = state[VX, i], state[VY, i], state[VZ, i], out[SX, i]
+        out[STVX, i] = tvx if own else vx
+        out[STVY, i] = tvy if own else vy
+        out[STVZ, i] = tvz if own else vz
+        out[SX, i] = PARKED_X if own and on == 0.0 else x
 
 
 def single_view(rows: np.ndarray) -> SingleParticles:
