@@ -47,14 +47,18 @@ def test_a_cold_run_stops_on_a_signal_and_restarts_only_for_code_it_compiled(tmp
     stopped = tmp_path / "stopped.nc"
     first = subprocess.Popen(solver_args(stopped) + ["--set", "snapshot_interval=0.02"],
                              stderr=subprocess.PIPE, text=True, env=env)
+    #    The signal goes once the pair loop is in the cache: the step is then under way (a signal
+    #    just after the snapshot could land before the step starts, and the run would stop at step
+    #    0 with nothing of the step compiled), and the rest of the step still compiles for seconds.
     snapshot0 = tmp_path / "stopped.snapshots" / "snapshot_000000.vtu"
     deadline = time.monotonic() + 300
-    while not snapshot0.exists() and first.poll() is None and time.monotonic() < deadline:
+    while not (snapshot0.exists() and any((tmp_path / "numba").rglob("interaction.fluid_rates-*.nbi"))) \
+            and first.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)
     first.send_signal(signal.SIGTERM)
     err = first.communicate(timeout=600)[1]
     assert first.returncode == 128 + signal.SIGTERM, err
-    assert "interrupted by signal" in err and NOTE not in err, err
+    assert "interrupted by signal" in err and "step 1:" in err and NOTE not in err, err
     # 2. the cache is full now, but for the pair loop: the run compiles it, restarts once, and then
     #    gives bitwise the numbers of the next run, which compiles nothing
     removed = list((tmp_path / "numba").rglob("interaction.fluid_rates-*"))
