@@ -26,14 +26,16 @@ from .cells import MAX_ROWS, neighbour_rows, row_range
 from .kernel import wendland_grad_factor_unchecked
 from .single import LANES, candidates
 from .state import AX, AY, AZ, DRHO, VISC_DT, X, Y, Z
+from .scratch import per_thread
 from .simd import FOUR, HALF, ONE, R2_MIN, TWO, ZERO, fmax
 from .pairs import (approach_rate, artificial_viscosity, continuity_term, density_diffusion, hydrostatic_difference,
                     inverse_distance2, momentum_factor)
 
 
 def row_work() -> np.ndarray:
-    """Per-thread scratch for the stencil rows of one particle (the loops allocate nothing)."""
-    return np.zeros((numba.config.NUMBA_NUM_THREADS, MAX_ROWS, 2), np.int64)
+    """Per-thread scratch for the stencil rows of one particle (the loops allocate nothing), each
+    thread's rows on cache lines of their own (scratch.py)."""
+    return per_thread((MAX_ROWS, 2), np.int64)
 
 
 @njit(cache=True, inline="always")
@@ -212,8 +214,7 @@ def fixed_point_quantum(rho0: float, c0: float, h: float) -> float:
 def boundary_rate_sums(nb: int) -> tuple[np.ndarray, np.ndarray]:
     """Per-thread fixed-point sums of the boundary density rates, zeroed, and per-thread float32
     scratch for one row's terms (fluid_rates' b_rates and b_terms)."""
-    shape = (numba.config.NUMBA_NUM_THREADS, nb + LANES)
-    return np.zeros(shape, np.int64), np.zeros(shape, np.float32)
+    return per_thread((nb + LANES,), np.int64), per_thread((nb + LANES,), np.float32)
 
 
 @njit(cache=True, parallel=True)

@@ -30,6 +30,7 @@ from numba import njit, prange
 
 from .cells import MAX_ROWS, cell_of, count_in_box, neighbour_rows
 from .kernel import wendland_grad_factor_unchecked, wendland_w_unchecked
+from .scratch import per_thread
 from .simd import FOUR, ONE, TWO, ZERO
 from .single import candidates
 
@@ -274,5 +275,5 @@ def _extrapolate(s, scratch, ox, oy, oz, inv_h, det_min):
 
 
 def mdbc_work() -> np.ndarray:
-    """Per-thread scratch for mdbc_density."""
-    return np.zeros((numba.config.NUMBA_NUM_THREADS, 3, 4, 4))
+    """Per-thread scratch for mdbc_density, each thread's part on cache lines of its own (scratch.py)."""
+    return per_thread((3, 4, 4))
