@@ -9,7 +9,7 @@ That is what happened: the stencil rows were 9 x 2 int64 = 144 bytes per thread,
 threads' blocks shared a line unless NumPy's allocation (16-byte aligned, at an offset that differs
 from process to process) happened to put the seam on a line boundary.  The same case on 2 threads
 then ran at one of two speeds, fixed for the life of the process: ``spheric2_117k_impact``, 60
-steps, took 1.80-1.90 s in some processes and 2.17-2.24 s in others (1.62-1.82 s with these
+steps, took 1.80-1.90 s in some processes and 2.17-2.24 s in others (1.62-1.84 s with these
 blocks; one thread 3.12-3.26 s in every process; docs/performance.md item 21).
 
 Each block here starts on a ``BLOCK_ALIGN``-byte boundary and is padded to a whole number of
