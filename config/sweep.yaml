@@ -35,27 +35,30 @@ fixed:
 # Cost model used only to request resources (mem_mb, runtime) per run, e.g. on SLURM.
 # particles: fluid ~ (ref_dp/dp)^3, boundary ~ (ref_dp/dp)^2 (kappa/ref_kappa);
 # dt ~ ref_dt (dp/ref_dp)(kappa/ref_kappa); work ~ particles * steps * (kappa/ref_kappa)^3.
-# Calibrated 2026-12-15 (commit b2f2fed, 2 threads on a 2-core machine, see README Performance):
-# capasso2021 at n_p = 4 (dp 2.5 mm), kappa 1.2, mDBC: 2,716,800 particles, 3.00 s per step over
-# 50 steps from t = 0 and 1.47 GB peak RSS; at dp 1 cm the mean step over 0-1 s costs 1.38 x the
-# first 50 and the mean dt is 0.81 x the first one (both measured at b7e8b96), so n_p = 4
-# averages ~4.1 s per step and ~177,000 steps for 6 s.  Rate per thread = particles * 1.2^3 /
-# 4.14 s / (2 threads * parallel_efficiency) = 7.1e5, times 1.07 for the mDBC changes of 59bb06f
-# (the same 50 steps alternating with 9462d8f: 108.7 s against 116.4 s, 2026-12-15).
+# Calibrated 2026-12-24 (solver code of 6c452ba, 2 threads on the 2-core AMD EPYC machine, its host
+# in a slow hour; README, Performance): capasso2021 at n_p = 4 (dp 2.5 mm), kappa 1.2, mDBC:
+# 2,716,800 particles, 1.21 and 1.45 s per step over 50 steps from t = 0 in two runs (17:42 and
+# 18:05 UTC) and 1.43 GB peak RSS; at dp 1 cm (kappa 1.2, mDBC, thickened wall and gate) the mean
+# step over 0-1 s costs 0.915 x the first 50 (the gate's re-sorting and the ghost stencils not yet
+# stored make the first steps dearer) and the mean dt is 0.767 x the first one, so n_p = 4
+# averages 1.10-1.33 s per step and ~183,000 steps for 6 s.  Rate per thread, from the slower
+# run = particles * 1.2^3 / 1.33 s / (2 threads * parallel_efficiency) = 2.2e6.
+# (At b2f2fed, 2026-12-15, on the Emerald Rapids Xeon of the earlier measurements: 3.00 s per
+# step and 7.6e5.)
 estimates:
   ref_dp: 0.005                  # [m]
   ref_kappa: 1.0
   ref_particles: 448320          # measured at ref_dp: 150,000 fluid + 298,320 boundary
   ref_boundary_particles: 298320
-  ref_dt: 5.65e-5                # [s] mean CFL step at ref_dp, ref_kappa (0.81 x the first, 7.0e-5)
-  particle_steps_per_s_per_thread: 7.6e+5    # n_p = 4 above, mean over a moving flow, per thread
+  ref_dt: 5.47e-5                # [s] mean CFL step at ref_dp, ref_kappa (0.767 x the first, 7.14e-5)
+  particle_steps_per_s_per_thread: 2.2e+6    # n_p = 4 above, mean over a moving flow, per thread
   parallel_efficiency: 0.8
   runtime_safety: 2.0
   startup_min: 2                 # [min] numba compilation, set-up
   runtime_min: 5                 # [min]
   runtime_max: 10080             # [min] (7 days)
   mem_base_mb: 1000
-  bytes_per_particle: 600        # measured ~400 B per particle (1.3 GB at 2.7 M particles)
+  bytes_per_particle: 600        # measured ~440 B per particle (1.43 GB at 2.7 M particles; a 31,158-particle run peaks at 222 MB)
 
 experimental:
   data_dir: null           # null: $DAMBREAK_DATA_DIR if set, else ../shared/data/reference beside
