@@ -171,13 +171,14 @@ def _finish(sim, ds, out: Path, where: Path, keep_state: bool) -> None:
 
 def _run_locked(args: argparse.Namespace, case: dict, out: Path, where: Path, check_code: bool) -> int:
     from . import checkpoint as ck
-    from . import snapshots
+    from . import provenance, snapshots
     from .guards import PhysicsError
     from .output import failure_path, write_atomic
     from .simulation import Simulation
     from .write_errors import space_warning
 
     found = None if args.no_resume else ck.latest(where, case)   # refuses another case's checkpoint
+    provenance.record_code_state()      # the commit this run starts from, not the one when it ends
     sim = Simulation(case, progress=not args.quiet, progress_every=args.progress_every)
     print(f"{case['name']}: {sim.nf} fluid + {sim.nb} boundary particles, dp = {case['dp']:g} m, "
           f"h = {sim.d.h:.4g} m, c0 = {sim.d.c0:.4g} m/s, t_end = {case['t_end']:g} s", file=sys.stderr)

@@ -66,6 +66,22 @@ def git_state() -> tuple[str, str]:
     return commit, UNKNOWN if status is None else ("true" if status else "false")
 
 
+# the checkout's (commit, dirty) when this process started its run (record_code_state), or None
+_run_start_state: tuple[str, str] | None = None
+
+
+def record_code_state() -> None:
+    """Note the checkout's commit and dirty flag now, at the start of a run.
+
+    The process runs the code it imported when it started; a run can last days, and a
+    ``git pull`` or a commit in that time would otherwise label its file with code it never ran.
+    ``provenance_attributes`` reports the state noted here (the state when it is called, if this
+    was never called).
+    """
+    global _run_start_state
+    _run_start_state = git_state()
+
+
 def case_yaml(case: dict[str, Any]) -> str:
     """The resolved case (every key, defaults and overrides applied, geometry included) as YAML
     text that ``yaml.safe_load`` reads back to an equal dict (floats are written by repr: exact)."""
@@ -81,7 +97,7 @@ def provenance_attributes(case: dict[str, Any]) -> dict[str, str]:
     """Global attributes that say which code, libraries and case made the file, and when."""
     from . import __version__
 
-    commit, dirty = git_state()
+    commit, dirty = _run_start_state if _run_start_state is not None else git_state()
     created = utc_now_iso()
     text = case_yaml(case)
     attrs = {"version": __version__, "git_commit": commit, "git_dirty": dirty}

@@ -151,9 +151,23 @@ def test_combined_dataset_passes_the_cf_check_with_integer_counts(run_file, tmp_
 def test_git_state_fails_soft_outside_a_checkout_and_without_git(tmp_path, monkeypatch):
     from solver import provenance
 
+    monkeypatch.setattr(provenance, "_run_start_state", None)          # no run recorded in this process
     monkeypatch.setattr(provenance, "_PACKAGE_DIR", tmp_path)          # not a git checkout
     assert provenance.git_state() == ("unknown", "unknown")
     monkeypatch.undo()
     monkeypatch.setenv("PATH", str(tmp_path))                           # no git on PATH
     assert provenance.git_state() == ("unknown", "unknown")
     assert provenance.provenance_attributes(load_case(CASE, SETS))["git_commit"] == "unknown"
+
+
+def test_file_names_the_commit_its_run_started_from(monkeypatch):
+    """A commit made while a run goes on (HEAD moves) must not relabel its file."""
+    from solver import provenance
+
+    monkeypatch.setattr(provenance, "_run_start_state", None)
+    monkeypatch.setattr(provenance, "git_state", lambda: ("a" * 40, "false"))
+    provenance.record_code_state()                                      # the run starts
+    monkeypatch.setattr(provenance, "git_state", lambda: ("b" * 40, "true"))   # HEAD moves
+    attrs = provenance.provenance_attributes(load_case(CASE, SETS))     # the file is written
+    assert (attrs["git_commit"], attrs["git_dirty"]) == ("a" * 40, "false")
+    assert "a" * 40 in attrs["source"]
