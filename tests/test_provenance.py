@@ -155,6 +155,7 @@ def test_git_state_fails_soft_outside_a_checkout_and_without_git(tmp_path, monke
     monkeypatch.setattr(provenance, "_PACKAGE_DIR", tmp_path)          # not a git checkout
     assert provenance.git_state() == ("unknown", "unknown")
     monkeypatch.undo()
+    monkeypatch.setattr(provenance, "_run_start_state", None)
     monkeypatch.setenv("PATH", str(tmp_path))                           # no git on PATH
     assert provenance.git_state() == ("unknown", "unknown")
     assert provenance.provenance_attributes(load_case(CASE, SETS))["git_commit"] == "unknown"
